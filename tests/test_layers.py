@@ -21,6 +21,7 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     (
         "ridecomfort_mj",
         "ridecomfort_mj.errors",
+        "ridecomfort_mj.results",
         "ridecomfort_mj.progress",
         "ridecomfort_mj.timing",
         "ridecomfort_mj.simcheck",
