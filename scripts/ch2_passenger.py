@@ -5,7 +5,8 @@ python scripts/ch2_passenger.py --out results/ch2
 
 from _common import Report, parse
 
-from ridecomfort_mj import passenger, plots
+from ridecomfort_mj import passenger
+from ridecomfort_mj.plotting import passenger as plots
 from ridecomfort_mj.studies import transmissibility as T
 
 

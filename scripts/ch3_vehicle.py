@@ -8,7 +8,8 @@ import math
 import numpy as np
 from _common import Report, parse
 
-from ridecomfort_mj import plots, road, vehicle
+from ridecomfort_mj import road, vehicle
+from ridecomfort_mj.plotting import vehicle as plots
 
 
 def main(out, quick=False):

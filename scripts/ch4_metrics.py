@@ -5,7 +5,7 @@ python scripts/ch4_metrics.py --out results/ch4
 
 from _common import Report, parse
 
-from ridecomfort_mj import plots
+from ridecomfort_mj.plotting import standards as plots
 
 
 def main(out, quick=False):

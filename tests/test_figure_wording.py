@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 from matplotlib.figure import Figure
 
-from ridecomfort_mj.metrics import evaluation_plots as ep
 from ridecomfort_mj.metrics import iso2631
-from ridecomfort_mj.metrics import plots as mp
+from ridecomfort_mj.plotting import evaluation as ep
+from ridecomfort_mj.plotting import metrics as mp
 
 
 @pytest.fixture
@@ -75,7 +75,8 @@ def test_passive_stays_visible_under_active_in_the_seat_spectra():
 def test_the_two_apparent_mass_figures_say_what_they_divide_by():
     """The study's figure divides the body force by the seat-track acceleration, the
     report's by the cushion-surface one; each title and axis says which, and its mass."""
-    from ridecomfort_mj import plots, report
+    from ridecomfort_mj import report
+    from ridecomfort_mj.plotting import passenger as plots
 
     f = np.linspace(0.5, 20, 40)
     am = {
@@ -102,7 +103,7 @@ def test_the_two_apparent_mass_figures_say_what_they_divide_by():
 
 
 def test_nonlinear_phase_points_are_drawn_on_the_branch_of_the_linear_curve():
-    from ridecomfort_mj import plots
+    from ridecomfort_mj.plotting import core, passenger
 
     f = np.linspace(0.5, 20, 200)
     curve = -30.0 * f  # unwrapped: down to -600°
@@ -110,7 +111,7 @@ def test_nonlinear_phase_points_are_drawn_on_the_branch_of_the_linear_curve():
     true = -30.0 * fp + np.array([5.0, -8.0, 12.0, -3.0])  # near the curve
     wrapped = (true + 180.0) % 360.0 - 180.0  # what a sine run's phase estimate gives
     assert not np.allclose(wrapped, true)
-    moved = plots.phase_on_branch(fp, wrapped, f, curve)
+    moved = core.phase_on_branch(fp, wrapped, f, curve)
     np.testing.assert_allclose(moved, true, atol=1e-9)
     turns = (moved - wrapped) / 360.0
     np.testing.assert_allclose(turns, np.round(turns), atol=1e-12)  # whole turns only
@@ -122,9 +123,9 @@ def test_nonlinear_phase_points_are_drawn_on_the_branch_of_the_linear_curve():
         "nonlinear": {"frequencies_hz": fp, "magnitude": np.ones_like(fp), "phase_deg": wrapped},
     }
     res = {"frequencies_hz": f, "nonlinear_acc_amplitude_m_s2": 0.5}
-    res.update({k: ch for k in plots.CHANNEL_LABELS})
-    fig = plots.transmissibility_figure(res)
+    res.update({k: ch for k in passenger.CHANNEL_LABELS})
+    fig = passenger.transmissibility_figure(res)
     axp = fig.axes[4]  # the first phase panel (row 2 of the 2 x 4 grid)
     pts = next(ln for ln in axp.get_lines() if ln.get_marker() == "o")
     np.testing.assert_allclose(pts.get_ydata(), true, atol=1e-9)
-    plots.pyplot().close(fig)
+    core.pyplot().close(fig)

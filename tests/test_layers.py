@@ -36,11 +36,16 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     ("ridecomfort_mj.io.params",),
     ("ridecomfort_mj.scene", "ridecomfort_mj.plausibility"),
     ("ridecomfort_mj.control",),
-    ("ridecomfort_mj.plots", "ridecomfort_mj.render", "ridecomfort_mj.report"),
+    ("ridecomfort_mj.plotting", "ridecomfort_mj.render", "ridecomfort_mj.report"),
     ("ridecomfort_mj.studies",),
     ("ridecomfort_mj.cli",),
     # thin re-exports of modules that moved (named in README/docs), above everything else
-    ("ridecomfort_mj.parameters", "ridecomfort_mj.passenger_model", "ridecomfort_mj.tire"),
+    (
+        "ridecomfort_mj.parameters",
+        "ridecomfort_mj.passenger_model",
+        "ridecomfort_mj.plots",
+        "ridecomfort_mj.tire",
+    ),
 )
 
 

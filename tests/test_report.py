@@ -238,8 +238,8 @@ def test_report_renders_in_a_browser_non_blank_without_external_requests(demo_di
 
 def test_metrics_spectra_y_axis_spans_six_decades(tmp_path, monkeypatch):
     """Issue 14: the metrics spectra.png y-axis spanned 20 decades."""
-    from ridecomfort_mj.metrics import plots
     from ridecomfort_mj.metrics.weighting import apply_weighting
+    from ridecomfort_mj.plotting import metrics as plots
 
     fs = 1000.0
     t = np.arange(0, 8, 1 / fs)

@@ -330,7 +330,7 @@ def _run(args, out: str, path: str, rec, shown: str | None = None) -> dict:
     from ridecomfort_mj import plausibility, report
     from ridecomfort_mj.cli.metrics import clean_json
     from ridecomfort_mj.io import atomic_write_json
-    from ridecomfort_mj.metrics import evaluation_plots as ep
+    from ridecomfort_mj.plotting import evaluation as ep
 
     ev, arrays = evaluation(args, path, rec)
     for line in plausibility.lines(arrays.get("drive_warnings", [])):

@@ -112,7 +112,8 @@ def _run(args, out: str) -> int:
 
     from ridecomfort_mj import __version__, plausibility
     from ridecomfort_mj.io import records
-    from ridecomfort_mj.metrics import locations, measured, plots
+    from ridecomfort_mj.metrics import locations, measured
+    from ridecomfort_mj.plotting import metrics as plots
 
     extra_locations = _has_location_columns(args.file, records)
     if not extra_locations:

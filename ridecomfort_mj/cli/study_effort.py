@@ -5,7 +5,7 @@ the effort budget's reference road (ISO 8608 class B, seed 0) for each passenger
 and writes ``sweep_effort.json`` (rows, budget, provenance), ``sweep_effort.csv`` (one
 line per design) and ``sweep_effort.png`` (ARC reduction against peak force, mean power
 and ISO a_w,z, and each design's smallest destabilising delay;
-:func:`ridecomfort_mj.plots.effort_front_figure`). ``--choose`` adds the R chosen from
+:func:`ridecomfort_mj.plotting.effort.effort_front_figure`). ``--choose`` adds the R chosen from
 the budget per preset (:func:`ridecomfort_mj.studies.effort.choose_R`; slower).
 """
 
@@ -86,8 +86,9 @@ def _grid(max_delay: float) -> list[float]:
 
 
 def run_sweep_effort(args) -> int:
-    from ridecomfort_mj import io, plots
+    from ridecomfort_mj import io
     from ridecomfort_mj.io import resultdir
+    from ridecomfort_mj.plotting import effort as plots
     from ridecomfort_mj.studies import effort as E
 
     if not (args.duration > 0 and args.duration < 1e4):

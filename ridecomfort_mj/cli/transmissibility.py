@@ -46,8 +46,9 @@ def register(sub) -> None:
 
 
 def run(args) -> int:
-    from ridecomfort_mj import io, passenger, plots
+    from ridecomfort_mj import io, passenger
     from ridecomfort_mj.passenger.parameters import DEG
+    from ridecomfort_mj.plotting import passenger as plots
     from ridecomfort_mj.studies import transmissibility as T
 
     if args.n_nonlinear < 2:

@@ -20,7 +20,7 @@ from ridecomfort_mj import road as road_mod
 from ridecomfort_mj.errors import ParameterError
 from ridecomfort_mj.metrics import arc, iso2631, measured, weighting
 from ridecomfort_mj.passenger.parameters import DEFAULT_PRESET
-from ridecomfort_mj.plots import pyplot
+from ridecomfort_mj.plotting.core import pyplot
 from ridecomfort_mj.progress import ProgressCallback
 from ridecomfort_mj.progress import check as check_progress
 from ridecomfort_mj.render import Strip, StripPanel

@@ -1,6 +1,6 @@
 """Figures of ``ridecomfort evaluate``: one-third-octave spectra and running r.m.s. per
 location. matplotlib's object API on the Agg canvas, imported inside the functions (as
-:mod:`ridecomfort_mj.metrics.plots`): nothing is configured at import."""
+:mod:`ridecomfort_mj.plotting.metrics`): nothing is configured at import."""
 
 from __future__ import annotations
 
@@ -8,14 +8,11 @@ import os
 
 import numpy as np
 
+from ridecomfort_mj.plotting.core import figure
+
 
 def _figure(nrows: int, width: float = 9.0, height_per_row: float = 2.4):
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
-
-    fig = Figure(figsize=(width, max(2.8, height_per_row * nrows)), constrained_layout=True)
-    FigureCanvasAgg(fig)
-    return fig
+    return figure(nrows, width, height_per_row)
 
 
 def plot_third_octave(bands: dict, path) -> str:

@@ -10,18 +10,16 @@ import os
 import numpy as np
 from scipy import signal
 
+from ridecomfort_mj.plotting.core import figure
+
 #: Decades of PSD shown below the largest value in ``spectra.png`` (1e-6 of the peak PSD is
 #: 1e-3 of its amplitude: what carries the r.m.s. is inside).
 SPECTRA_DECADES = 6
 
 
 def new_figure(nrows: int, width: float = 9.0, height_per_row: float = 2.2):
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
-
-    fig = Figure(figsize=(width, max(2.5, height_per_row * nrows)), constrained_layout=True)
-    FigureCanvasAgg(fig)
-    return fig
+    """The metrics figures' size rule on :func:`ridecomfort_mj.plotting.core.figure`."""
+    return figure(nrows, width, height_per_row, min_height=2.5)
 
 
 def _unit(col: str) -> str:
