@@ -106,17 +106,24 @@ def test_simulated_time_bar_shows_simulated_seconds_and_an_eta():
     from ridecomfort_mj.cli import _common
 
     buf = io.StringIO()
-    bar = _common.SimulatedTimeBar("simulate", 10.0, file=buf, disable=False)
+    bar = _common.ProgressBar("simulate", duration=10.0, file=buf)
     bar(0, 2000, "car steps")
     bar(1000, 2000, "car steps")
     text = buf.getvalue()
     assert "50%" in text and "5/10 s simulated" in text and "<" in text  # elapsed<remaining
     bar.finish()
     assert "10/10 s simulated" in buf.getvalue() and bar.bar is None
-    steps = _common.SimulatedTimeBar("sine runs", file=io.StringIO(), disable=False)
+    steps = _common.ProgressBar("sine runs", None, file=io.StringIO())
     steps(300, 1200, "sine-run steps")
     assert "300/1200 sine-run steps" in steps.file.getvalue()
     steps.close()
+    stages = _common.ProgressBar("study", total=3, file=io.StringIO())
+    stages.stage("car run")
+    stages.stage("design")
+    assert (
+        stages.bar.n == 2 and "2/3" in stages.file.getvalue() and "design" in stages.file.getvalue()
+    )
+    stages.close()
 
 
 def test_work_bar_counts_weighted_parts_and_names_the_part():
@@ -126,8 +133,9 @@ def test_work_bar_counts_weighted_parts_and_names_the_part():
     from ridecomfort_mj.cli import _common
 
     buf = io.StringIO()
-    bar = _common.WorkBar("demo", [("set-up", 10.0), ("ride", 30.0), ("video", 60.0)], file=buf)
-    bar.disable = False
+    bar = _common.ProgressBar(
+        "demo", parts=[("set-up", 10.0), ("ride", 30.0), ("video", 60.0)], file=buf
+    )
     bar.at("set-up")
     assert bar.bar.n == 0 and "set-up" in buf.getvalue()
     bar.part("ride")(250, 1000, "car steps")  # a quarter of the ride
@@ -137,7 +145,7 @@ def test_work_bar_counts_weighted_parts_and_names_the_part():
     bar.finish()
     assert bar.bar is None and "100%" in buf.getvalue()
     with pytest.raises(ValueError, match="weight of part 'x' must be >= 0"):
-        _common.WorkBar("demo", [("x", -1.0)])
+        _common.ProgressBar("demo", parts=[("x", -1.0)])
 
 
 def test_passenger_help_names_no_issue_number(capsys):

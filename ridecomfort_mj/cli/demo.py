@@ -97,7 +97,7 @@ COST_CAR_FRAME_S = 0.109  # car video (2W x 9W/8 + road strip), per frame
 
 
 def _parts(duration: float, fps: float, *, videos: bool) -> list[tuple[str, float]]:
-    """The demo's parts and their expected costs [s] (the :class:`_common.WorkBar` weights)."""
+    """The demo's parts and their expected costs [s] (the bar's part weights)."""
     from ridecomfort_mj.studies import demo
 
     frames = duration * fps
@@ -130,7 +130,9 @@ def _run(args, out: Path) -> int:
     )
     size = _size(args.video_size)
     t0 = time.perf_counter()
-    bar = _common.WorkBar("demo", _parts(cfg.duration, args.fps, videos=not args.no_video))
+    bar = _common.ProgressBar(
+        "demo", parts=_parts(cfg.duration, args.fps, videos=not args.no_video), disable=None
+    )
 
     def on_run(done: int, total: int, what: str) -> None:  # demo.run's progress
         sim = cfg.duration * 2 * done / total if total else 0.0  # s simulated, both rides

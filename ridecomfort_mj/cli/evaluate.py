@@ -178,7 +178,7 @@ def evaluation(args, path: str | None = None, rec=None) -> tuple[dict, dict]:
             pitch=rec.channels.get("floor_ry"),
         )
         pm = passenger.load(passenger_parameters_from_args(args))
-        bar = _common.SimulatedTimeBar("evaluate --drive", rec.duration)
+        bar = _common.ProgressBar("evaluate --drive", duration=rec.duration, disable=None)
         try:
             run = passenger.drive(pm, inp, progress=bar)
             bar.finish()

@@ -238,26 +238,6 @@ def _meta(params=None, **extra) -> dict:
     }
 
 
-class _Progress:
-    """A tqdm bar over named stages (stderr)."""
-
-    def __init__(self, total: int, desc: str):
-        from tqdm import tqdm
-
-        self.bar = tqdm(total=total, desc=desc, unit="stage", leave=True)
-
-    def __call__(self, done: int, total: int, stage: str) -> None:
-        """The library's ``progress(done, total, what)``: one stage of this bar per call."""
-        self.stage(stage)
-
-    def stage(self, stage: str) -> None:
-        self.bar.set_postfix_str(stage)
-        self.bar.update(1)
-
-    def close(self):
-        self.bar.close()
-
-
 def _ride(args, prog):
     from ridecomfort_mj.studies import control as S
 
@@ -289,7 +269,7 @@ def run_control(args) -> int:
     pp = passenger_parameters_from_args(args)
     if args.mode == "scene":
         return _run_control_scene(args, t0, cw, pp)
-    prog = _Progress(10, "study control")
+    prog = _cli_common.ProgressBar("study control", total=10)
     rd = _ride(args, prog)
     bprog = _cli_common.ProgressBar("R from the effort budget", unit="test")
     res = E.control_study(
@@ -565,7 +545,7 @@ def _run_control_scene(args, t0, cw, pp) -> int:
     from ridecomfort_mj import io
     from ridecomfort_mj.studies import control as S
 
-    prog = _Progress(3, "study control (scene)")
+    prog = _cli_common.ProgressBar("study control (scene)", total=3)
     vp = vehicle_from_args(args)
     res = S.scene_control_study(
         args.road,
@@ -640,7 +620,9 @@ def run_actuator(args) -> int:
     )
     if any(b <= 0 for b in bws):
         raise ParameterError("--bandwidths-hz must be > 0")
-    prog = _Progress(1 + 2 * (len(delays) + len(pades) + len(bws)), "study actuator")
+    prog = _cli_common.ProgressBar(
+        "study actuator", total=1 + 2 * (len(delays) + len(pades) + len(bws))
+    )
     rd = _ride(args, prog)
     pp = passenger_parameters_from_args(args)
     res = S.actuator_sweep(
@@ -702,7 +684,7 @@ def run_backrest(args) -> int:
     angles = _floats(args.angles, "--angles")
     if any(not (-10 <= a <= 45) for a in angles):
         raise ParameterError("--angles must lie in -10..45 deg")
-    prog = _Progress(1 + len(angles), "study backrest")
+    prog = _cli_common.ProgressBar("study backrest", total=1 + len(angles))
     rd = _ride(args, prog)
     pp = passenger_parameters_from_args(args)
     res = S.backrest_sweep(
@@ -754,7 +736,7 @@ def run_limits(args) -> int:
     limits = [None, *_floats(args.limits_n, "--limits-n")]
     if any(v is not None and v <= 0 for v in limits):  # (limits[0] is None: no limit)
         raise ParameterError("--limits-n must be > 0")
-    prog = _Progress(1 + 2 * len(limits), "study limits")
+    prog = _cli_common.ProgressBar("study limits", total=1 + 2 * len(limits))
     rd = _ride(args, prog)
     pp = passenger_parameters_from_args(args)
     res = S.limits_study(

@@ -16,8 +16,9 @@ import time
 from pathlib import Path
 
 from ridecomfort_mj.cli import _common
+from ridecomfort_mj.cli._common import ProgressBar
 from ridecomfort_mj.cli.options import add_effort_arguments, effort_budget_from_args
-from ridecomfort_mj.cli.study_control import _floats, _observer_arg, _Progress
+from ridecomfort_mj.cli.study_control import _floats, _observer_arg
 from ridecomfort_mj.errors import ParameterError
 from ridecomfort_mj.passenger.parameters import DEFAULT_PRESET, LEGACY_PRESET
 
@@ -103,7 +104,7 @@ def run_sweep_effort(args) -> int:
     budget = effort_budget_from_args(args, duration=args.duration, speed=args.speed)
     resultdir.check_out_dir(args.out, force=args.force)
     t0 = time.perf_counter()
-    prog = _Progress(len(presets) * (len(Rs) + 1 + int(args.choose)), "study sweep-effort")
+    prog = ProgressBar("study sweep-effort", total=len(presets) * (len(Rs) + 1 + int(args.choose)))
     res = E.effort_sweep(
         presets,
         Rs,

@@ -37,7 +37,6 @@ from ridecomfort_mj.cli.study_control import (
     _floats,
     _meta,
     _observer_arg,
-    _Progress,
     pyplot,
 )
 from ridecomfort_mj.errors import ParameterError
@@ -323,7 +322,7 @@ def run_sweep_r(args) -> int:
     if any(not r > 0 for r in Rs):
         raise ParameterError("--R-values must be > 0 [1/N^2]")
     t0 = time.perf_counter()
-    prog = _Progress(1 + len(roads) * len(Rs), "study sweep-r")
+    prog = _common.ProgressBar("study sweep-r", total=1 + len(roads) * len(Rs))
     rd = _ride_for(args, roads[0], prog)
     res = S.r_sweep(
         rd,
@@ -352,7 +351,7 @@ def _one_road_sweep(args, command: str, sweep, values):
     result, start time)."""
     t0 = time.perf_counter()
     pp = passenger_parameters_from_args(args)
-    prog = _Progress(1 + len(values), f"study {command}")
+    prog = _common.ProgressBar(f"study {command}", total=1 + len(values))
     rd = _ride_for(args, args.road, prog)
     res = sweep(
         rd,
