@@ -236,3 +236,26 @@ def test_study_control_states_the_pull_through_air_share_under_the_literal_readi
     )
     assert len(contact_lines(res("contact", closed))) == 1
     assert contact_lines(res("contact", opened))[-1].endswith("pulls through air 25.0 %")
+
+
+def test_flags_are_aligned_and_old_spellings_still_work(capsys):
+    """One spelling per option across commands; the old ones are hidden aliases for one
+    release that say where the option went."""
+    from ridecomfort_mj.cli.main import build_parser
+
+    parser = build_parser()
+    a = parser.parse_args(["sweep", "--road-seed", "3", "--road", "A,B", "--out", "x"])
+    assert a.seed == 3 and a.roads == "A,B"
+    err = capsys.readouterr().err
+    assert "--road-seed is now --seed" in err and "--road is now --roads" in err
+    a = parser.parse_args(["study", "weights", "--road-class", "C", "--no-plot", "--out", "x"])
+    assert a.road == "C" and a.no_plots is True
+    a = parser.parse_args(["study", "weights", "--out", "x"])
+    assert a.road == "B" and a.no_plots is False and a.seed == 0
+    a = parser.parse_args(["study", "standards", "--road", "D", "--out", "x"])
+    assert a.road == "D"
+    for argv in (["sweep", "--help"], ["study", "weights", "--help"]):
+        with pytest.raises(SystemExit):
+            parser.parse_args(argv)
+        text = capsys.readouterr().out
+        assert "--road-seed" not in text and "--road-class" not in text and "--no-plot " not in text

@@ -9,7 +9,12 @@ from typing import Any
 
 from ridecomfort_mj import road as road_mod
 from ridecomfort_mj.cli import _common
-from ridecomfort_mj.cli.options import add_passenger_argument, passenger_parameters_from_args
+from ridecomfort_mj.cli.options import (
+    add_passenger_argument,
+    add_road_argument,
+    add_seed_argument,
+    passenger_parameters_from_args,
+)
 from ridecomfort_mj.cli.param_options import (
     add_param_options,
     copy_param_files,
@@ -38,10 +43,10 @@ def register(sub) -> None:
         formatter_class=argparse.ArgumentDefaultsHelpFormatter,
     )
     p.add_argument("--out", type=Path, default=Path("results/demo"), help="output directory")
-    p.add_argument("--road", default="A", help="ISO 8608 class A-H")
+    add_road_argument(p, "A", help="ISO 8608 class A-H")
     p.add_argument("--speed", type=float, default=25.0, help="speed [m/s] (> 0)")
     p.add_argument("--duration", type=float, default=10.0, help="simulated time [s] (> 2)")
-    p.add_argument("--seed", type=int, default=0, help="road seed")
+    add_seed_argument(p, help="road seed")
     p.add_argument("--no-video", action="store_true", help="skip the videos")
     p.add_argument(
         "--video-size",

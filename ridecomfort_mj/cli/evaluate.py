@@ -26,6 +26,7 @@ from ridecomfort_mj.cli import _common
 from ridecomfort_mj.cli.options import (
     add_neck_argument,
     add_passenger_argument,
+    add_plots_argument,
     passenger_parameters_from_args,
 )
 from ridecomfort_mj.errors import ParameterError
@@ -98,11 +99,7 @@ def register(subparsers) -> None:
         help="drive the passenger model with the floor (seat-track) accelerations "
         "floor_az, floor_ax, floor_ry and report ARC and disc deflections",
     )
-    p.add_argument(
-        "--no-plots",
-        action="store_true",
-        help="write evaluation.json and report.html without figures",
-    )
+    add_plots_argument(p, help="write evaluation.json and report.html without figures")
     _common.add_spinal_history_arguments(p)
     add_passenger_argument(p)
     add_neck_argument(p)

@@ -17,6 +17,7 @@ import os
 import uuid
 
 from ridecomfort_mj.cli import _common
+from ridecomfort_mj.cli.options import add_plots_argument
 from ridecomfort_mj.errors import ParameterError
 
 GZIP_MAGIC = b"\x1f\x8b"
@@ -36,7 +37,7 @@ def register(subparsers) -> None:
     p.add_argument("file", metavar="FILE.csv", help="measured acceleration record")
     p.add_argument("--out", required=True, metavar="DIR", help="output directory (created)")
     _common.add_rating_arguments(p)
-    p.add_argument("--no-plots", action="store_true", help="write metrics.json only")
+    add_plots_argument(p, help="write metrics.json only")
     p.add_argument(
         "--strict",
         action="store_true",

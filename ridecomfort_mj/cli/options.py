@@ -11,8 +11,10 @@ passenger's seat.
 
 from __future__ import annotations
 
+import argparse
 import dataclasses
 import math
+import sys
 from pathlib import Path
 from typing import Any
 
@@ -249,3 +251,64 @@ def executor_from_args(args) -> dict:
     _common.apply_tls(args)
     backend = "serial" if args.serial else "dask" if (args.scheduler or args.dask) else "processes"
     return {"backend": backend, "workers": args.workers, "scheduler": args.scheduler}
+
+
+class _OldSpelling(argparse.Action):
+    """A hidden old spelling of an option: stores into the new option's dest and says on
+    stderr once that the spelling moved (kept for one release)."""
+
+    def __init__(self, option_strings, dest, new: str, **kw):
+        self.new = new
+        super().__init__(option_strings, dest, **kw)
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        print(
+            f"ridecomfort: {option_string} is now {self.new} (the old spelling goes in the "
+            "next release)",
+            file=sys.stderr,
+        )
+        setattr(namespace, self.dest, True if self.nargs == 0 else values)
+
+
+def old_spelling(parser, old: str, new: str, dest: str, **kw) -> None:
+    """`old` as a hidden alias of option `new` (same `dest`; not in ``--help``)."""
+    parser.add_argument(
+        old,
+        dest=dest,
+        action=_OldSpelling,
+        new=new,
+        default=argparse.SUPPRESS,
+        help=argparse.SUPPRESS,
+        **kw,
+    )
+
+
+def add_road_argument(
+    parser, default: str = "A", *, many: bool = False, help: str = "", old: str | None = None
+) -> None:
+    """The road option of every command: ``--road NAME`` (one road) or ``--roads A,B,...``
+    (several; `many`), a name of :data:`ridecomfort_mj.road.ROADS` (checked by
+    :func:`ridecomfort_mj.road.road_name` / ``road_names``). `old`: the command's former
+    spelling (``--road-class``; ``--road`` of a list), kept hidden for one release."""
+    if many:
+        parser.add_argument(
+            "--roads", default=default, help=help or "comma-separated roads (A..H, bump)"
+        )
+        if old:
+            old_spelling(parser, old, "--roads", "roads")
+    else:
+        parser.add_argument("--road", default=default, help=help or "ISO 8608 class A..H or 'bump'")
+        if old:
+            old_spelling(parser, old, "--road", "road")
+
+
+def add_seed_argument(parser, help: str = "random-road seed (default 0)") -> None:
+    """``--seed N`` (the random road's seed); hidden old spelling ``--road-seed``."""
+    parser.add_argument("--seed", type=int, default=0, help=help)
+    old_spelling(parser, "--road-seed", "--seed", "seed", type=int)
+
+
+def add_plots_argument(parser, help: str = "skip the PNG plots") -> None:
+    """``--no-plots``; hidden old spelling ``--no-plot``."""
+    parser.add_argument("--no-plots", action="store_true", help=help)
+    old_spelling(parser, "--no-plot", "--no-plots", "no_plots", nargs=0)

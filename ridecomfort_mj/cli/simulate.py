@@ -40,6 +40,8 @@ from ridecomfort_mj.cli import _common
 from ridecomfort_mj.cli.options import (
     add_neck_argument,
     add_passenger_argument,
+    add_plots_argument,
+    add_seed_argument,
     passenger_parameters_from_args,
 )
 from ridecomfort_mj.cli.param_options import (
@@ -78,7 +80,7 @@ def register(subparsers) -> None:
     )
     p.add_argument("--speed", type=float, default=25.0, help="initial speed [m/s] (default 25)")
     p.add_argument("--duration", type=float, default=10.0, help="simulated time [s] (default 10)")
-    p.add_argument("--seed", type=int, default=0, help="random-road seed (default 0)")
+    add_seed_argument(p)
     p.add_argument(
         "--steer-step-deg",
         type=float,
@@ -114,7 +116,7 @@ def register(subparsers) -> None:
         "(default scene)",
     )
     p.add_argument("--out", required=True, metavar="DIR", help="output directory (created)")
-    p.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
+    add_plots_argument(p)
     p.add_argument(
         "--export",
         action="append",

@@ -26,6 +26,9 @@ from ridecomfort_mj.cli.options import (
     add_effort_arguments,
     add_executor_options,
     add_passenger_argument,
+    add_plots_argument,
+    add_road_argument,
+    add_seed_argument,
     effort_budget_from_args,
     executor_from_args,
     passenger_parameters_from_args,
@@ -44,7 +47,7 @@ def register_study(sub) -> None:
         "rear-right seat track, passive and with the observer-based "
         "LQR on the nonlinear model.",
     )
-    p.add_argument("--road", default="A", help="ISO 8608 class A..H or 'bump'")
+    add_road_argument(p, "A")
     _common(p)
     p.add_argument(
         "--mode",
@@ -60,7 +63,7 @@ def register_study(sub) -> None:
         default="discrete",
         help="design on the discrete (dlqr/dlqe) or continuous (lqr/lqe) linearization",
     )
-    p.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
+    add_plots_argument(p)
     p.add_argument(
         "--no-crossover",
         action="store_true",
@@ -81,7 +84,7 @@ def register_study(sub) -> None:
         formatter_class=F,
         help="ARC reduction vs actuator delay and bandwidth (Fig. 54)",
     )
-    p.add_argument("--road", default="A", help="ISO 8608 class A..H or 'bump'")
+    add_road_argument(p, "A")
     _common(p)
     p.add_argument("--delays-ms", default=None, help="comma-separated delays [ms] (default sweep)")
     p.add_argument(
@@ -100,7 +103,7 @@ def register_study(sub) -> None:
         "backrest", formatter_class=F, help="passive and active ARC vs backrest angle (Section 5.9)"
     )
     p.add_argument("--angles", default="0,10,20,30", help="comma-separated backrest angles [deg]")
-    p.add_argument("--road", default="A", help="ISO 8608 class A..H or 'bump'")
+    add_road_argument(p, "A")
     _common(p)
     _observer_arg(p)
     add_passenger_argument(p)
@@ -111,7 +114,7 @@ def register_study(sub) -> None:
     p = sub.add_parser(
         "limits", formatter_class=F, help="force limits and push-only bladders (Section 5.10)"
     )
-    p.add_argument("--road", default="A", help="ISO 8608 class A..H or 'bump'")
+    add_road_argument(p, "A")
     _common(p)
     p.add_argument("--limits-n", default="50,20,10,5", help="comma-separated force limits [N]")
     _observer_arg(p)
@@ -200,7 +203,7 @@ def _execution(args):
 def _common(p) -> None:
     p.add_argument("--duration", type=float, default=10.0, help="simulated time [s] (> 0)")
     p.add_argument("--speed", type=float, default=25.0, help="car speed [m/s]")
-    p.add_argument("--seed", type=int, default=0, help="random-road seed")
+    add_seed_argument(p)
     p.add_argument("--out", type=Path, required=True, metavar="DIR", help="output directory")
 
 

@@ -13,7 +13,10 @@ import argparse
 import sys
 from pathlib import Path
 
-from ridecomfort_mj.cli.options import add_passenger_argument
+from ridecomfort_mj.cli.options import (
+    add_passenger_argument,
+    add_road_argument,
+)
 from ridecomfort_mj.cli.param_options import (
     add_param_options,
     copy_param_files,
@@ -37,7 +40,7 @@ def register_study(sub) -> None:
     p.add_argument("--out", required=True, type=Path, help="output directory")
     p.add_argument("--duration", type=float, default=10.0, help="simulated time per run [s]")
     p.add_argument("--speed", type=float, default=25.0, help="car speed [m/s]")
-    p.add_argument("--road-class", default="B", help="ISO 8608 base class A..H (then scaled)")
+    add_road_argument(p, "B", help="ISO 8608 base class A..H (then scaled)", old="--road-class")
     p.add_argument(
         "--variant",
         choices=("dissertation", "standard"),
@@ -72,7 +75,7 @@ def run_standards(args) -> int:
     params = standards.StandardsParameters(
         speed=args.speed,
         duration=args.duration,
-        road_class=args.road_class,
+        road_class=args.road,
         variant=args.variant,
         vdi_form=args.vdi_form,
         arc=not args.no_arc,

@@ -29,6 +29,8 @@ from ridecomfort_mj.cli import _common
 from ridecomfort_mj.cli.options import (
     add_executor_options,
     add_passenger_argument,
+    add_road_argument,
+    add_seed_argument,
     executor_from_args,
     passenger_parameters_from_args,
 )
@@ -49,7 +51,7 @@ def register_study(sub) -> None:
         formatter_class=F,
         help="control weight R (1e-6..1e-2) x road (A, B, C, bump): table + Pareto plot",
     )
-    p.add_argument("--roads", default="A,B,C,bump", help="comma-separated roads (A..H, bump)")
+    add_road_argument(p, "A,B,C,bump", many=True)
     p.add_argument(
         "--R-values",
         default="1e-6,3e-6,1e-5,3e-5,1e-4,3e-4,1e-3,3e-3,1e-2",
@@ -64,7 +66,7 @@ def register_study(sub) -> None:
         formatter_class=F,
         help="backrest minimum preload (changes q0): table + Pareto plot",
     )
-    p.add_argument("--road", default="B", help="ISO 8608 class A..H or 'bump'")
+    add_road_argument(p, "B")
     p.add_argument("--preloads-n", default="5,20,50,100", help="comma-separated preloads [N]")
     _sweep_common(p)
     p.set_defaults(func=run_sweep_preload)
@@ -74,7 +76,7 @@ def register_study(sub) -> None:
         formatter_class=F,
         help="comfort-aware design: front over the weight rho, recommended design",
     )
-    p.add_argument("--road", default="B", help="ISO 8608 class A..H or 'bump'")
+    add_road_argument(p, "B")
     p.add_argument(
         "--rhos",
         default="0,0.03,0.1,0.2,0.3,0.5,1,2,3",
@@ -87,7 +89,7 @@ def register_study(sub) -> None:
 def _sweep_common(p) -> None:
     p.add_argument("--duration", type=float, default=10.0, help="simulated time [s] (> 0)")
     p.add_argument("--speed", type=float, default=25.0, help="car speed [m/s]")
-    p.add_argument("--seed", type=int, default=0, help="random-road seed")
+    add_seed_argument(p)
     p.add_argument("--out", type=Path, required=True, metavar="DIR", help="output directory")
     _observer_arg(p)
     p.add_argument(

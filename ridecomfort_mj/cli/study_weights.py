@@ -18,6 +18,8 @@ from ridecomfort_mj.cli.options import (
     add_executor_options,
     add_neck_argument,
     add_passenger_argument,
+    add_plots_argument,
+    add_road_argument,
     executor_from_args,
 )
 from ridecomfort_mj.cli.param_options import (
@@ -64,8 +66,8 @@ def register_study(sub) -> None:
     p.add_argument("--out", required=True, type=Path, help="output directory")
     p.add_argument("--duration", type=float, default=10.0, help="simulated time per run [s]")
     p.add_argument("--speed", type=float, default=25.0, help="car speed [m/s]")
-    p.add_argument("--road-class", default="B", help="ISO 8608 class A..H")
-    p.add_argument("--no-plot", action="store_true", help="skip weights.png")
+    add_road_argument(p, "B", help="ISO 8608 class A..H", old="--road-class")
+    add_plots_argument(p, help="skip weights.png")
     add_passenger_argument(p)
     add_neck_argument(p)
     add_param_options(p)
@@ -83,7 +85,7 @@ def run_weights(args) -> int:
     params = weights.WeightsParameters(
         speed=args.speed,
         duration=args.duration,
-        road_class=args.road_class,
+        road_class=args.road,
         passenger=passenger_spec,
         vehicle=vehicle_spec,
         neck_deflection=args.neck_deflection,
@@ -96,7 +98,7 @@ def run_weights(args) -> int:
     result["command"] = " ".join(["ridecomfort", *sys.argv[1:]]) if sys.argv else None
     result["parameter_files"] = copy_param_files(args, Path(args.out))
     path = atomic_write_json(Path(args.out) / "weights.json", result)
-    if not args.no_plot and result["n_used"]:
+    if not args.no_plots and result["n_used"]:
         weights.plot(result, Path(args.out) / "weights.png")
     print(format_table(result))
     prov = result["provenance"]

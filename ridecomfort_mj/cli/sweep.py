@@ -25,6 +25,8 @@ from ridecomfort_mj.cli import _common
 from ridecomfort_mj.cli.options import (
     add_executor_options,
     add_passenger_argument,
+    add_road_argument,
+    add_seed_argument,
     executor_from_args,
     passenger_parameters_from_args,
 )
@@ -49,7 +51,9 @@ def register(sub) -> None:
         "(stop included) or a,b,c.",
     )
     p.add_argument("--speed", default="25", help="speeds [m/s]: a,b,c or start:stop:step")
-    p.add_argument("--road", default="A", help="ISO 8608 classes, comma-separated (A..H)")
+    add_road_argument(
+        p, "A", many=True, help="ISO 8608 classes, comma-separated (A..H)", old="--road"
+    )
     p.add_argument("--seat", default="rr", help="seat positions, comma-separated (fl, fr, rl, rr)")
     p.add_argument(
         "--backrest", default="0", help="backrest angles [deg] (-10..45): a,b or start:stop:step"
@@ -66,7 +70,7 @@ def register(sub) -> None:
     add_param_options(p)
     add_passenger_argument(p)
     p.add_argument("--duration", type=float, default=10.0, help="simulated time per point [s]")
-    p.add_argument("--road-seed", type=int, default=0, help="seed of every point's road")
+    add_seed_argument(p, help="seed of every point's road")
     p.add_argument(
         "--mode",
         default="one-way",
@@ -94,7 +98,7 @@ def spec_from_args(args):
     passenger = passenger_parameters_from_args(args)
     return S.SweepSpec(
         speed=tuple(S.parse_range(args.speed, "--speed")),
-        road=tuple(S.parse_values(args.road, "--road")),
+        road=tuple(S.parse_values(args.roads, "--roads")),
         seat=tuple(S.parse_values(args.seat, "--seat")),
         backrest_deg=tuple(S.parse_range(args.backrest, "--backrest")),
         fields=tuple(S.parse_field_sweep(v) for v in args.vary),
@@ -102,7 +106,7 @@ def spec_from_args(args):
         seat_params=passenger.seat,
         passenger=passenger,
         duration=args.duration,
-        road_seed=args.road_seed,
+        road_seed=args.seed,
         mode=args.mode,
     ).validate()
 
