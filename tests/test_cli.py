@@ -106,18 +106,18 @@ def test_simulated_time_bar_shows_simulated_seconds_and_an_eta():
     from ridecomfort_mj.cli import _common
 
     buf = io.StringIO()
-    bar = _common.ProgressBar("simulate", duration=10.0, file=buf)
+    bar = _common.ProgressBar("simulate", duration=10.0, file=buf, disable=False)
     bar(0, 2000, "car steps")
     bar(1000, 2000, "car steps")
     text = buf.getvalue()
     assert "50%" in text and "5/10 s simulated" in text and "<" in text  # elapsed<remaining
     bar.finish()
     assert "10/10 s simulated" in buf.getvalue() and bar.bar is None
-    steps = _common.ProgressBar("sine runs", None, file=io.StringIO())
+    steps = _common.ProgressBar("sine runs", None, file=io.StringIO(), disable=False)
     steps(300, 1200, "sine-run steps")
     assert "300/1200 sine-run steps" in steps.file.getvalue()
     steps.close()
-    stages = _common.ProgressBar("study", total=3, file=io.StringIO())
+    stages = _common.ProgressBar("study", total=3, file=io.StringIO(), disable=False)
     stages.stage("car run")
     stages.stage("design")
     assert (
@@ -134,7 +134,7 @@ def test_work_bar_counts_weighted_parts_and_names_the_part():
 
     buf = io.StringIO()
     bar = _common.ProgressBar(
-        "demo", parts=[("set-up", 10.0), ("ride", 30.0), ("video", 60.0)], file=buf
+        "demo", parts=[("set-up", 10.0), ("ride", 30.0), ("video", 60.0)], file=buf, disable=False
     )
     bar.at("set-up")
     assert bar.bar.n == 0 and "set-up" in buf.getvalue()

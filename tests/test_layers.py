@@ -36,7 +36,12 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     ("ridecomfort_mj.io.params",),
     ("ridecomfort_mj.scene", "ridecomfort_mj.plausibility"),
     ("ridecomfort_mj.control",),
-    ("ridecomfort_mj.plotting", "ridecomfort_mj.render", "ridecomfort_mj.report"),
+    (
+        "ridecomfort_mj.plotting",
+        "ridecomfort_mj.render",
+        "ridecomfort_mj.report",
+        "ridecomfort_mj.output",
+    ),
     ("ridecomfort_mj.studies",),
     ("ridecomfort_mj.cli",),
     # thin re-exports of modules that moved (named in README/docs), above everything else

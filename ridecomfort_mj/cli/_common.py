@@ -144,7 +144,8 @@ class ProgressBar:
     * **parts** (`parts` = ``[(name, weight), ...]``, :meth:`at`, :meth:`part`): a job of
       parts of unequal cost, each weight its expected cost; the earlier parts count done.
 
-    `disable`: ``False`` always draws, ``None`` only on a terminal (tqdm's rule). With
+    `disable`: ``None`` (default) draws only on a terminal (tqdm's rule), ``False`` always,
+    ``True`` never. With
     `close_at_end` the bar closes itself when ``done`` reaches ``total``; call
     :meth:`finish` (complete, then close) or :meth:`close` (where it stands) otherwise.
     """
@@ -158,7 +159,7 @@ class ProgressBar:
         total: int | None = None,
         parts=None,
         file=None,
-        disable: bool | None = False,
+        disable: bool | None = None,
         close_at_end: bool = True,
     ):
         self.desc, self.unit, self.duration = desc, unit, duration

@@ -136,7 +136,7 @@ def _run(args, out: Path) -> int:
     size = _size(args.video_size)
     t0 = time.perf_counter()
     bar = _common.ProgressBar(
-        "demo", parts=_parts(cfg.duration, args.fps, videos=not args.no_video), disable=None
+        "demo", parts=_parts(cfg.duration, args.fps, videos=not args.no_video)
     )
 
     def on_run(done: int, total: int, what: str) -> None:  # demo.run's progress

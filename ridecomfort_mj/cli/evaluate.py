@@ -175,7 +175,7 @@ def evaluation(args, path: str | None = None, rec=None) -> tuple[dict, dict]:
             pitch=rec.channels.get("floor_ry"),
         )
         pm = passenger.load(passenger_parameters_from_args(args))
-        bar = _common.ProgressBar("evaluate --drive", duration=rec.duration, disable=None)
+        bar = _common.ProgressBar("evaluate --drive", duration=rec.duration)
         try:
             run = passenger.drive(pm, inp, progress=bar)
             bar.finish()

@@ -155,9 +155,7 @@ def run(args) -> int:
             )
     view = args.view or render.default_view(s.kind for s in saved)
     out = args.out or saved[0].path / f"{view}.mp4"
-    bar = _common.ProgressBar(
-        f"render {view}", None, disable=None
-    )  # n/total frames, on a terminal only
+    bar = _common.ProgressBar(f"render {view}", None)  # n/total frames, on a terminal only
     try:
         info = render.render_runs(
             saved,

@@ -383,7 +383,7 @@ def _run(args, out: Path) -> int:
     pas = None
     pm = None
     table_run: scene.SceneRun | vehicle.CarRun
-    bar = _common.ProgressBar(f"simulate {args.mode}", duration=args.duration, disable=None)
+    bar = _common.ProgressBar(f"simulate {args.mode}", duration=args.duration)
     if args.mode == "scene":
         pm = passenger.load(passenger_parameters_from_args(args))
         sc = scene.build_scene(pm, vparams=params, seat=args.seat, visual=False)
@@ -405,9 +405,7 @@ def _run(args, out: Path) -> int:
             pm = passenger.load(passenger_parameters_from_args(args))
             # the passenger may step finer than the car (0.5 ms for the initial set):
             # its samples at the car's sample times, so every signal shares one time base
-            bar = _common.ProgressBar(
-                "simulate passenger (one-way)", duration=args.duration, disable=None
-            )
+            bar = _common.ProgressBar("simulate passenger (one-way)", duration=args.duration)
             try:
                 driven = scene.run_one_way(pm, res, args.seat, progress=bar)
                 bar.finish()

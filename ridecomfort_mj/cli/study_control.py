@@ -20,21 +20,28 @@ from pathlib import Path
 
 import numpy as np
 
-from ridecomfort_mj import road as road_mod
 from ridecomfort_mj.cli import _common as _cli_common
+from ridecomfort_mj.cli.control_options import add_design_arguments as _design_args
+from ridecomfort_mj.cli.control_options import add_observer_argument as _observer_arg
+from ridecomfort_mj.cli.control_options import add_study_arguments as _common
+from ridecomfort_mj.cli.control_options import check_R as _check_R
+from ridecomfort_mj.cli.control_options import check_study_arguments as _check
+from ridecomfort_mj.cli.control_options import comfort_weights_arg
+from ridecomfort_mj.cli.control_options import floats as _floats
+from ridecomfort_mj.cli.control_options import meta as _meta
 from ridecomfort_mj.cli.options import (
     add_effort_arguments,
     add_executor_options,
     add_passenger_argument,
     add_plots_argument,
     add_road_argument,
-    add_seed_argument,
     effort_budget_from_args,
     executor_from_args,
     passenger_parameters_from_args,
 )
 from ridecomfort_mj.cli.param_options import add_param_options, copy_param_files, vehicle_from_args
 from ridecomfort_mj.errors import ParameterError
+from ridecomfort_mj.plotting.core import pyplot
 
 
 def register_study(sub) -> None:
@@ -124,70 +131,6 @@ def register_study(sub) -> None:
     p.set_defaults(func=run_limits)
 
 
-def _observer_arg(p) -> None:
-    p.add_argument(
-        "--observer",
-        choices=("spec", "seat-track-input"),
-        default="spec",
-        help="spec: the three seat displacement sensors, disturbances as noise "
-        "(Eq. 88-89); seat-track-input: an extension that also measures the "
-        "seat-track motion (accelerometer + rate gyro)",
-    )
-
-
-def _design_args(p) -> None:
-    _observer_arg(p)
-    p.add_argument(
-        "--design",
-        choices=("arc", "comfort"),
-        default="arc",
-        help="arc: the spec's LQR cost (Eq. 86-87); comfort: ARC plus the "
-        "ISO-weighted seat and head accelerations (beyond the spec)",
-    )
-    p.add_argument(
-        "--R", type=float, default=1e-4, dest="R", help="control weight R [1/N^2] (Table 18: 1e-4)"
-    )
-    p.add_argument(
-        "--comfort-weights",
-        default=None,
-        metavar="seat_z=RHO,seat_x=RHO,head_z=RHO",
-        help="comfort weights rho [s^4/m^2] per channel (default: the recommended "
-        "design of docs/control.md); only with --design comfort",
-    )
-
-
-def comfort_weights_arg(text: str | None, design: str) -> dict | None:
-    """Parse ``--comfort-weights`` (``None`` keeps the library default)."""
-    from ridecomfort_mj.control import COMFORT_CHANNELS
-
-    if text is None:
-        return None
-    if design != "comfort":
-        raise ParameterError("--comfort-weights needs --design comfort")
-    out = {}
-    for item in text.split(","):
-        name, sep, val = item.partition("=")
-        name = name.strip()
-        if not sep or name not in COMFORT_CHANNELS:
-            raise ParameterError(
-                f"--comfort-weights must be channel=rho pairs with channels "
-                f"{', '.join(COMFORT_CHANNELS)}, got {item!r}"
-            )
-        try:
-            v = float(val)
-        except ValueError:
-            raise ParameterError(f"--comfort-weights: {name} needs a number, got {val!r}") from None
-        if not (np.isfinite(v) and v >= 0):
-            raise ParameterError(f"--comfort-weights: {name} must be >= 0 s^4/m^2, got {v}")
-        out[name] = v
-    return out
-
-
-def _check_R(R: float) -> None:
-    if not (np.isfinite(R) and R > 0):
-        raise ParameterError(f"--R must be a positive number [1/N^2], got {R}")
-
-
 def _execution(args):
     """The :class:`~ridecomfort_mj.studies.control.Execution` of the executor options
     (:func:`~ridecomfort_mj.cli.options.executor_from_args`)."""
@@ -198,47 +141,6 @@ def _execution(args):
         **executor_from_args(args),
         progress=_cli_common.ProgressBar("sweep points"),
     )
-
-
-def _common(p) -> None:
-    p.add_argument("--duration", type=float, default=10.0, help="simulated time [s] (> 0)")
-    p.add_argument("--speed", type=float, default=25.0, help="car speed [m/s]")
-    add_seed_argument(p)
-    p.add_argument("--out", type=Path, required=True, metavar="DIR", help="output directory")
-
-
-def _floats(text: str, what: str) -> list[float]:
-    try:
-        vals = [float(v) for v in text.split(",") if v.strip()]
-    except ValueError:
-        raise ParameterError(f"{what} must be comma-separated numbers, got {text!r}") from None
-    if not vals:
-        raise ParameterError(f"{what} is empty")
-    return vals
-
-
-def _check(args) -> None:
-    if not (np.isfinite(args.duration) and args.duration > 0):
-        raise ParameterError(f"--duration must be > 0 s, got {args.duration}")
-    if not (np.isfinite(args.speed) and args.speed > 0):
-        raise ParameterError(f"--speed must be > 0 m/s, got {args.speed}")
-    args.road = road_mod.road_name(args.road, what="--road")
-    _cli_common.writable_out(args.out)
-
-
-def _meta(params=None, **extra) -> dict:
-    """Provenance of a result file: versions, the passenger's parameters and preset name
-    (None for a parameter file that matches no preset), and `extra`."""
-    from ridecomfort_mj import io
-    from ridecomfort_mj.passenger.parameters import PassengerParameters, preset_name
-
-    params = params if params is not None else PassengerParameters()
-    return {
-        "versions": io.versions(),
-        "parameters": io.params_dict(params),
-        "passenger_preset": preset_name(params),
-        **extra,
-    }
 
 
 def _ride(args, prog):
@@ -766,15 +668,6 @@ def run_limits(args) -> int:
 # ---------------------------------------------------------------------------------------
 # figures (matplotlib, Agg; saved by the commands through io.save_figure)
 # ---------------------------------------------------------------------------------------
-
-
-def pyplot():
-    import matplotlib
-
-    matplotlib.use("Agg", force=True)
-    import matplotlib.pyplot as plt
-
-    return plt
 
 
 LABELS = ("hip", "lumbar", "thorax")

@@ -17,8 +17,9 @@ from pathlib import Path
 
 from ridecomfort_mj.cli import _common
 from ridecomfort_mj.cli._common import ProgressBar
+from ridecomfort_mj.cli.control_options import add_observer_argument as _observer_arg
+from ridecomfort_mj.cli.control_options import floats as _floats
 from ridecomfort_mj.cli.options import add_effort_arguments, effort_budget_from_args
-from ridecomfort_mj.cli.study_control import _floats, _observer_arg
 from ridecomfort_mj.errors import ParameterError
 from ridecomfort_mj.passenger.parameters import DEFAULT_PRESET, LEGACY_PRESET
 

@@ -26,6 +26,18 @@ import time
 from pathlib import Path
 
 from ridecomfort_mj.cli import _common
+from ridecomfort_mj.cli.control_options import (
+    add_observer_argument as _observer_arg,
+)
+from ridecomfort_mj.cli.control_options import (
+    check_study_arguments as _check,
+)
+from ridecomfort_mj.cli.control_options import (
+    floats as _floats,
+)
+from ridecomfort_mj.cli.control_options import (
+    meta as _meta,
+)
 from ridecomfort_mj.cli.options import (
     add_executor_options,
     add_passenger_argument,
@@ -34,14 +46,8 @@ from ridecomfort_mj.cli.options import (
     executor_from_args,
     passenger_parameters_from_args,
 )
-from ridecomfort_mj.cli.study_control import (
-    _check,
-    _floats,
-    _meta,
-    _observer_arg,
-    pyplot,
-)
 from ridecomfort_mj.errors import ParameterError
+from ridecomfort_mj.plotting.core import pyplot
 
 
 def register_study(sub) -> None:

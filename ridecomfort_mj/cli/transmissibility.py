@@ -68,7 +68,7 @@ def run(args) -> int:
         flush=True,
     )
     print("[2/5] transmissibility: linearized model + nonlinear sine runs ...", flush=True)
-    bar = _common.ProgressBar("      sine runs", None, disable=None)
+    bar = _common.ProgressBar("      sine runs", None)
     try:
         tr = T.transmissibility(pm, n_nonlinear=args.n_nonlinear, progress=bar)
         bar.finish()
@@ -80,7 +80,7 @@ def run(args) -> int:
     imp = T.heave_impulse(pm)
     print("[5/5] joint chain vs the spec's curvilinear deflections on a rough ride ...", flush=True)
     ride = T.RoughRide()
-    bar = _common.ProgressBar("      rough ride", duration=ride.duration, disable=None)
+    bar = _common.ProgressBar("      rough ride", duration=ride.duration)
     try:
         rough = passenger.drive(pm, T.rough_ride_input(ride, pm.model.opt.timestep), progress=bar)
         bar.finish()
