@@ -453,7 +453,7 @@ def test_sweep_duration_too_short_for_the_ratings_is_refused_before_computing(
 
     monkeypatch.setattr(sweep, "sweep_point", no_point)
     out = tmp_path / "sw"
-    argv = ["sweep", "--speed", "20", "--road", "B", "--duration", duration, "--serial"]
+    argv = ["sweep", "--speed", "20", "--roads", "B", "--duration", duration, "--serial"]
     assert main([*argv, "--out", str(out)]) == 2
     line = one_line_error(capsys.readouterr().err)
     assert "duration must be in [t_start + 1.01, 600] s" in line
@@ -501,7 +501,7 @@ def test_sigterm_during_simulate_exits_143_with_one_line_and_no_staging(tmp_path
 
 def test_sigterm_during_sweep_exits_143_and_keeps_no_half_file(tmp_path):
     out = tmp_path / "sw"
-    argv = ["sweep", "--speed", "10:30:5", "--road", "B", "--duration", "5", "--workers", "1"]
+    argv = ["sweep", "--speed", "10:30:5", "--roads", "B", "--duration", "5", "--workers", "1"]
     proc = _popen(*argv, "--out", str(out))
     code, err = _terminate_when(proc, lambda: (out / "runs").is_dir())
     assert code == 143

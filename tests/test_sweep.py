@@ -93,7 +93,7 @@ def test_sweep_cli_table_parquet_resume_and_road_class_scaling(tmp_path, capsys)
         "sweep",
         "--speed",
         "15,25",
-        "--road",
+        "--roads",
         "A,B",
         "--duration",
         "3",
