@@ -398,7 +398,8 @@ def test_cli_bad_active_seat_arguments_exit_2(tmp_path, capsys, argv, match):
 
 
 def test_sweep_table_and_pareto_front():
-    from ridecomfort_mj.cli.study_sweeps import pareto_front, table_csv
+    from ridecomfort_mj.plotting.sweeps import pareto_front
+    from ridecomfort_mj.studies.control_sweeps import table_csv
 
     assert pareto_front([(10, 1.0), (20, 2.0), (15, 3.0), (20, 1.5)]) == [0, 3]
     rows = [

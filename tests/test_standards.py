@@ -88,7 +88,9 @@ def test_interpretations_follow_tables_14_and_15():
 
 
 def test_end_to_end_each_standard_reaches_its_threshold(tmp_path):
-    d = standards.run(2, out=tmp_path, params=SHORT, backend="serial")
+    res = standards.run(2, out=tmp_path, params=SHORT, backend="serial")
+    d = res.to_dict()
+    assert standards.StandardsResult.from_json(res.to_json()) == res
     assert not d["failed_runs"] and d["n_used"] == 2
     for road in d["per_road"]:
         scales = {}

@@ -125,6 +125,19 @@ def test_sweep_cli_table_parquet_resume_and_road_class_scaling(tmp_path, capsys)
     meta = json.loads((out / "sweep.json").read_text())
     assert meta["units"]["arc"] == "s" and meta["provenance"]["n_computed_this_call"] == 4
     assert (out / "carpet_a_v.png").stat().st_size > 10_000
+    # the typed result: sweep.json reads back into the same SweepResult; its keys are the
+    # file's old ones plus the table itself (rows) and the carpet plot's metric
+    from ridecomfort_mj.studies import sweep as S
+
+    res = S.SweepResult.from_json((out / "sweep.json").read_text())
+    assert S.SweepResult.from_json(res.to_json()) == res
+    assert set(meta) == {
+        *("columns", "units", "sweep", "parameter_files", "provenance", "versions", "files"),
+        *("rows", "metric"),
+    }
+    assert meta["files"] == ["sweep.csv", "sweep.parquet", "carpet_a_v.png"]
+    assert [r["a_v"] for r in res.rows] == [float(r["a_v"]) for r in rows]
+    assert res.exit_code == 0
     capsys.readouterr()
     assert main(argv) == 0  # resumes: nothing recomputed, same table
     assert "4 reused" in capsys.readouterr().out

@@ -106,6 +106,26 @@ def test_transmissibility_command_writes_the_documented_files(tmp_path):
         "disc_responses.json",
     ):
         assert (out / f).stat().st_size > 500, f
+    # the typed result: the study's file round-trips, and each part file is that part with
+    # the provenance merged in (the keys the files always had)
+    r = T.TransmissibilityResult.from_json((out / "transmissibility_study.json").read_text())
+    assert T.TransmissibilityResult.from_json(r.to_json()) == r
+    for name in T.PARTS:
+        assert json.loads((out / name).read_text()) == r.part(name), name
+    assert set(tr) == {
+        "frequencies_hz",
+        "input",
+        "nonlinear_acc_amplitude_m_s2",
+        *T.CHANNELS,
+        "passenger_preset",
+        "passenger_parameters",
+        "passenger_q0",
+        "parameters",
+        "versions",
+    }
+    assert r.apparent_mass_peak_hz == am["peak_frequency_hz"]
+    assert r.peaks_hz["head_z"] == tr["head_z"]["peak_frequency_hz"]
+    assert "apparent mass: peak" in r.summary()
 
 
 def test_apparent_mass_tends_to_the_static_mass_and_the_default_is_nearer_the_human_data():

@@ -4,15 +4,15 @@
 [--vdi-form spectral|line_sum] [--workers N | --scheduler tcp://H:P | --serial] [--seed S]
 [--duration D]`` →
 ``DIR/standards.json``, ``DIR/standards.md`` and one result file per road in ``DIR/runs/``
-(rerun the same command to resume).
+(rerun the same command to resume): :class:`ridecomfort_mj.studies.standards.StandardsResult`.
 """
 
 from __future__ import annotations
 
 import argparse
-import sys
 from pathlib import Path
 
+from ridecomfort_mj.cli import _common
 from ridecomfort_mj.cli.options import (
     add_passenger_argument,
     add_road_argument,
@@ -66,9 +66,9 @@ def register_study(sub) -> None:
 
 
 def run_standards(args) -> int:
-    import time
+    import dataclasses
 
-    from ridecomfort_mj.io import atomic_write_bytes, atomic_write_json
+    from ridecomfort_mj import output
     from ridecomfort_mj.studies import standards
 
     passenger_spec, vehicle_spec = study_parameter_specs(args)
@@ -82,23 +82,13 @@ def run_standards(args) -> int:
         passenger=passenger_spec,
         vehicle=vehicle_spec,
     ).validate()
-    t0 = time.perf_counter()
     result = standards.run(
         args.runs, out=args.out, seed=args.seed, params=params, **executor_kwargs(args)
     )
-    result["wall_s_total"] = time.perf_counter() - t0
-    result["command"] = " ".join(["ridecomfort", *sys.argv[1:]]) if sys.argv else None
-    result["parameter_files"] = copy_param_files(args, Path(args.out))
-    path = atomic_write_json(Path(args.out) / "standards.json", result)
-    md = standards.markdown(result)
-    atomic_write_bytes(Path(args.out) / "standards.md", md.encode())
-    print(md)
-    prov = result["provenance"]
-    print(
-        f"{prov['n_computed_this_call']} roads computed, {prov['n_reused']} reused, "
-        f"{prov['n_failed']} failed, {len(prov['corrupted_result_files'])} corrupted files "
-        f"recomputed; {result['wall_s_total']:.1f} s; wrote {path}"
+    result = dataclasses.replace(
+        result,
+        command=" ".join(_common.command_line()),
+        parameter_files=copy_param_files(args, Path(args.out)),
     )
-    for f in result["failed_runs"]:
-        print(f"FAILED: {f['error']}", file=sys.stderr)
-    return 1 if result["failed_runs"] else 0
+    output.write(result, args.out, command=_common.command_line(), staged=False)
+    return result.exit_code

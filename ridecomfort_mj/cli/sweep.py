@@ -11,14 +11,14 @@
 * ``DIR/carpet_<metric>.png`` - the carpet plot of ``--metric``;
 * ``DIR/runs/`` - one stored result per point (a rerun resumes; see the study runner).
 
-The physics is in :mod:`ridecomfort_mj.studies.sweep`; this module parses and writes.
+The physics and the files are :mod:`ridecomfort_mj.studies.sweep`'s (``SweepResult``);
+this module parses.
 """
 
 from __future__ import annotations
 
 import argparse
 import sys
-import time
 from pathlib import Path
 
 from ridecomfort_mj.cli import _common
@@ -90,13 +90,15 @@ def register(sub) -> None:
     p.set_defaults(func=run)
 
 
-def spec_from_args(args):
-    """The :class:`~ridecomfort_mj.studies.sweep.SweepSpec` of the command line."""
+def run(args) -> int:
+    import dataclasses
+
+    from ridecomfort_mj import output
     from ridecomfort_mj.studies import sweep as S
 
-    # the passenger's own seat (a preset's support preload, or --seat-params when given)
-    passenger = passenger_parameters_from_args(args)
-    return S.SweepSpec(
+    executor = executor_from_args(args)
+    passenger = passenger_parameters_from_args(args)  # its seat: a preset's or --seat-params
+    spec = S.SweepSpec(
         speed=tuple(S.parse_range(args.speed, "--speed")),
         road=tuple(S.parse_values(args.roads, "--roads")),
         seat=tuple(S.parse_values(args.seat, "--seat")),
@@ -109,54 +111,18 @@ def spec_from_args(args):
         road_seed=args.seed,
         mode=args.mode,
     ).validate()
-
-
-def run(args) -> int:
-    from ridecomfort_mj import io
-    from ridecomfort_mj.studies import sweep as S
-
-    executor = executor_from_args(args)
     if args.metric not in S.METRICS:
         raise ParameterError(f"--metric {args.metric!r}: allowed are {', '.join(S.METRICS)}")
-    spec = spec_from_args(args)
-    n = len(spec.points())
-    print(
-        f"sweep: {n} points ({' x '.join(f'{len(getattr(spec, a))} {a}' for a in S.AXES)}"
-        + "".join(f" x {len(v)} {k}" for k, v in spec.fields)
-        + f"), {executor['backend']}",
-        file=sys.stderr,
-    )
-    t0 = time.perf_counter()
-    out: Path = args.out
-    res = S.run(
+    print(spec.describe(executor["backend"]), file=sys.stderr)
+    result = S.run(
         spec,
-        out=out,
+        out=args.out,
         **executor,
         progress=_common.ProgressBar("sweep points"),
         retry_failed=args.retry_failed,
+        metric=args.metric,
     )
-    S.write_csv(res, out / "sweep.csv")
-    S.write_parquet(res, out / "sweep.parquet")
-    plot = S.carpet_plot(res, args.metric, out / f"carpet_{args.metric}.png")
-    record = {
-        "columns": list(res.columns),
-        "units": res.units,
-        "sweep": res.spec,
-        "parameter_files": copy_param_files(args, out, vehicle=spec.vehicle, seat=spec.seat_params),
-        "provenance": res.provenance,
-        "versions": io.versions(),
-        "files": ["sweep.csv", "sweep.parquet", *([plot.name] if plot else [])],
-    }
-    io.atomic_write_json(out / "sweep.json", record)
-    failed = [r for r in res.rows if r["status"] != "ok"]
-    print(
-        f"wrote {out}/: sweep.csv, sweep.parquet, sweep.json"
-        + (f", {plot.name}" if plot else " (no carpet plot: every point failed)")
-        + f" ({n} points, {len(failed)} failed, {res.provenance['n_reused']} reused) in "
-        f"{time.perf_counter() - t0:.0f} s"
-    )
-    for line in S.failure_lines(res):
-        print(f"  {line}", file=sys.stderr)
-    if failed:
-        print("  (the error column of sweep.csv holds each full message)", file=sys.stderr)
-    return 1 if failed else 0
+    files = copy_param_files(args, args.out, vehicle=spec.vehicle, seat=spec.seat_params)
+    result = dataclasses.replace(result, parameter_files=files)
+    output.write(result, args.out, command=_common.command_line(), staged=False)
+    return result.exit_code

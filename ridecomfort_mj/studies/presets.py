@@ -15,17 +15,34 @@ the default") weighs:
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, ClassVar
 
 import numpy as np
 
 from ridecomfort_mj import control as ctl
+from ridecomfort_mj import io
 from ridecomfort_mj import passenger as psg
+from ridecomfort_mj.errors import ParameterError
 from ridecomfort_mj.passenger import human_data
-from ridecomfort_mj.passenger.parameters import PassengerParameters
+from ridecomfort_mj.passenger.parameters import PassengerParameters, passenger_preset
 from ridecomfort_mj.progress import ProgressCallback, Stages
+from ridecomfort_mj.results import Result, value
 from ridecomfort_mj.studies import control as control_study
 from ridecomfort_mj.studies import transmissibility as T
+
+DEFAULT_PRESETS: tuple[str, ...] = (
+    "initial_settle",
+    "initial_settle_touching_lumbar",
+    "initial_settle_lumbar_20N",
+    "initial_settle_lumbar_40N",
+    "initial_settle_lumbar_80N",
+    "initial_settle_two_sided",
+)
+"""The presets ``study presets`` compares by default (docs/passenger.md)."""
 
 ROADS: tuple[str, ...] = ("A", "B", "C", "bump")
 """Roads of the contact check: ISO 8608 classes A-C (seed 0) and road.py's bump."""
@@ -200,3 +217,107 @@ def evidence_table(rows: Sequence[dict]) -> str:
             f"{sum(s['holds'] for s in r['chapter2'])}/{len(r['chapter2'])} |"
         )
     return head + "\n".join(lines) + "\n"
+
+
+def passengers(
+    presets: Sequence[str] = DEFAULT_PRESETS, lumbar_preloads: Sequence[str | float] = ()
+) -> list[str | PassengerParameters]:
+    """The passengers of the study: the `presets` by name, then the default settled
+    passenger (``initial_settle``) with its lumbar support moved to each of
+    `lumbar_preloads` [N] (not presets).
+
+    Parameters
+    ----------
+    presets : sequence of str
+        Preset names (an unknown one is a ParameterError naming the valid ones).
+    lumbar_preloads : sequence of str or float
+        Lumbar support preloads [N].
+
+    Returns
+    -------
+    list
+        Preset names and PassengerParameters, in that order.
+
+    Examples
+    --------
+    >>> [getattr(p, "seat", p) for p in passengers(["initial_settle"])]
+    ['initial_settle']
+    """
+    out: list[str | PassengerParameters] = [str(n).strip() for n in presets if str(n).strip()]
+    for name in out:
+        passenger_preset(name)  # an unknown name fails before any work
+    base = passenger_preset("initial_settle")
+    for text in (str(v).strip() for v in lumbar_preloads):
+        if not text:
+            continue
+        try:
+            preload = float(text)
+        except ValueError:
+            raise ParameterError(
+                f"--lumbar-preloads: {text!r} is not a number of newtons"
+            ) from None
+        out.append(
+            dataclasses.replace(
+                base, seat=dataclasses.replace(base.seat, backrest_lumbar_preload=preload)
+            )
+        )
+    if not out:
+        raise ParameterError("--presets and --lumbar-preloads select no passenger")
+    return out
+
+
+@dataclass(frozen=True, eq=False)
+class PresetsResult(Result):
+    """``presets.json``: one :func:`preset_evidence` row per passenger (units in the
+    keys: ``_hz`` Hz, ``_N`` N, ``_s`` s; shares 0..1), with ``presets.md`` beside it."""
+
+    json_name: ClassVar[str] = "presets.json"
+
+    rows: list[dict[str, Any]] = value(unit="", doc="preset_evidence rows")
+    versions: dict[str, Any] = value(unit="")
+    command: list[str] | None = value(unit="", default=None, doc="set by the command")
+
+    def write_files(self, folder) -> list[Path]:
+        """``presets.md``: :func:`evidence_table`."""
+        path = Path(folder) / "presets.md"
+        io.atomic_write_bytes(path, evidence_table(self.rows).encode())
+        return [path]
+
+    def summary(self) -> str:
+        """The evidence table."""
+        return evidence_table(self.rows)
+
+
+def run(
+    passengers: Sequence[str | PassengerParameters],
+    *,
+    duration: float = 10.0,
+    progress: ProgressCallback | None = None,
+) -> PresetsResult:
+    """The evidence of every passenger (:func:`preset_evidence`).
+
+    Parameters
+    ----------
+    passengers : sequence of str or PassengerParameters
+        As :func:`passengers` returns them.
+    duration : float
+        Simulated time per contact road [s] (> 0).
+    progress : callable, optional
+        ``progress(done, total, what)`` after each passenger.
+
+    Returns
+    -------
+    PresetsResult
+    """
+    if not (duration > 0):
+        raise ParameterError(f"--duration must be > 0 s, got {duration}")
+    rows = []
+    for i, p in enumerate(passengers):
+        row = preset_evidence(p, duration=duration)
+        if row["preset"] is None:
+            pre = p.seat.backrest_lumbar_preload  # type: ignore[union-attr]  # not a preset
+            row["preset"] = f"lumbar support {pre:g} N (no preset)"
+        rows.append(row)
+        if progress is not None:
+            progress(i + 1, len(passengers), str(row["preset"]))
+    return PresetsResult(rows=rows, versions=io.versions())

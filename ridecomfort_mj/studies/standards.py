@@ -48,15 +48,18 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 
+from ridecomfort_mj.io import atomic_write_bytes
 from ridecomfort_mj.metrics.vdi2057 import DEFAULT_K_FORM, EDITION, K_FORMS
 from ridecomfort_mj.passenger.parameters import DEFAULT_PRESET
+from ridecomfort_mj.results import Result, value
 from ridecomfort_mj.studies import runner
 from ridecomfort_mj.studies.weights import (
     car_run,
@@ -386,6 +389,63 @@ def summarize(result: runner.StudyResult, p: StandardsParameters) -> dict:
     }
 
 
+@dataclass(frozen=True, eq=False)
+class StandardsResult(Result):
+    """``standards.json``: Table 16, each standard brought to its threshold of discomfort
+    over the random roads, the others' readings there (with ``standards.md`` beside it)."""
+
+    json_name: ClassVar[str] = "standards.json"
+
+    standards: tuple[str, ...] = value(unit="")
+    thresholds: dict[str, float] = value(unit="m/s^2 (ISO, BS) or 1 (VDI K)")
+    units: dict[str, str] = value(unit="")
+    variant: str = value(unit="", doc="the forms brought to the thresholds")
+    vdi_form: str = value(unit="")
+    vdi_edition: str = value(unit="")
+    rows: dict[str, dict[str, Any]] = value(
+        unit="", doc="per standard at its threshold: readings' statistics, psd_scale, gd0_m3"
+    )
+    n_runs: int = value(unit="1")
+    n_used: int = value(unit="1", doc="the roads that succeeded (statistics over these)")
+    failed_runs: list[dict[str, Any]] = value(unit="")
+    note: str = value(unit="")
+    acceleration: str = value(unit="")
+    per_road: list[dict[str, Any]] = value(unit="")
+    complete: bool = value(unit="")
+    missing_runs: list[int] = value(unit="")
+    parameters: dict[str, Any] = value(unit="", doc="StandardsParameters (SI)")
+    seed: int = value(unit="")
+    provenance: dict[str, Any] = value(unit="")
+    versions: dict[str, Any] = value(unit="")
+    wall_s_total: float = value(unit="s", default=math.nan, doc="wall time of the call")
+    command: str | None = value(unit="", default=None, doc="set by the command")
+    parameter_files: dict[str, Any] | None = value(unit="", default=None)
+
+    @property
+    def exit_code(self) -> int:
+        """1 if a road failed, else 0."""
+        return 1 if self.failed_runs else 0
+
+    def write_files(self, folder) -> list[Path]:
+        """``standards.md``: :func:`markdown`."""
+        path = Path(folder) / "standards.md"
+        atomic_write_bytes(path, markdown(self).encode())
+        return [path]
+
+    def summary(self) -> str:
+        """The Markdown table, the roads computed, reused and failed, the failures."""
+        prov = self.provenance
+        return "\n".join(
+            [
+                markdown(self),
+                f"{prov['n_computed_this_call']} roads computed, {prov['n_reused']} reused, "
+                f"{prov['n_failed']} failed, {len(prov['corrupted_result_files'])} corrupted "
+                f"files recomputed; {self.wall_s_total:.1f} s",
+                *(f"FAILED: {f['error']}" for f in self.failed_runs),
+            ]
+        )
+
+
 def run(
     n_runs: int = 20,
     *,
@@ -398,8 +458,28 @@ def run(
     progress: bool | Callable = False,
     retry_failed: bool = False,
     max_new_runs: int | None = None,
-) -> dict:
-    """Run (or resume) the comparison; returns the ``standards.json`` dict (not written)."""
+) -> StandardsResult:
+    """Run (or resume) the comparison.
+
+    Parameters
+    ----------
+    n_runs : int
+        Random roads (>= 1).
+    out : path
+        The result folder (runs stored under ``out/runs``, resumable).
+    seed : int
+        Study seed: run i uses ``SeedSequence(seed, spawn_key=(i,))``.
+    params : StandardsParameters, optional
+        The ride and the forms (default: the spec's).
+    backend, workers, scheduler, progress, retry_failed, max_new_runs
+        As :func:`ridecomfort_mj.studies.runner.run_study`.
+
+    Returns
+    -------
+    StandardsResult
+        What ``standards.json`` holds (not written).
+    """
+    t0 = time.perf_counter()
     p = (params or StandardsParameters()).validate()
     res = runner.run_study(
         STUDY,
@@ -422,11 +502,24 @@ def run(
     d["seed"] = seed
     d["provenance"] = res.provenance()
     d["versions"] = res.versions
-    return d
+    d["wall_s_total"] = time.perf_counter() - t0
+    return StandardsResult.from_dict(d)
 
 
-def markdown(summary: dict) -> str:
-    """Table 16 in Markdown: rows = standard at its threshold, columns = readings."""
+def markdown(summary: StandardsResult | dict) -> str:
+    """Table 16 in Markdown: rows = standard at its threshold, columns = readings.
+
+    Parameters
+    ----------
+    summary : StandardsResult or dict
+        The result (or its ``standards.json`` dict).
+
+    Returns
+    -------
+    str
+    """
+    if isinstance(summary, Result):
+        summary = summary.to_dict()
     names = {
         "ISO2631": "ISO 2631 (m/s²)",
         "BS6841": "BS 6841 (m/s²)",

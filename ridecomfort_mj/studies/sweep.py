@@ -35,7 +35,7 @@ import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 
@@ -46,6 +46,8 @@ from ridecomfort_mj.io import atomic_path, atomic_write_bytes, save_figure
 from ridecomfort_mj.io.params import apply_values, to_si
 from ridecomfort_mj.metrics import arc, measured
 from ridecomfort_mj.passenger.parameters import DEG, PassengerParameters, Seat
+from ridecomfort_mj.plotting import sweeps as plots
+from ridecomfort_mj.results import Result, value
 from ridecomfort_mj.studies import runner
 from ridecomfort_mj.vehicle.parameters import VehicleParameters
 
@@ -57,7 +59,6 @@ MODES = ("one-way", "scene")
 #: than the 1 s running r.m.s. window), so the last step is added; 10 ms covers any step
 #: of the models (the car's and the passenger's are at most a few ms).
 RATING_MARGIN = 0.01
-ROAD_CLASSES = road_mod.ISO8608_CLASSES
 #: Axes of the grid, in the table's column order; parameter fields follow as
 #: ``vehicle.<field>`` / ``seat.<field>`` columns.
 AXES = ("speed", "road", "seat", "backrest_deg")
@@ -150,7 +151,7 @@ class SweepSpec:
             if not (isinstance(v, (int, float)) and math.isfinite(v) and 0 < v <= 70):
                 raise StudyInputError(f"speed {v!r} m/s is outside the allowed range (0, 70] m/s")
         for r in self.road:
-            road_mod.road_name(r, ROAD_CLASSES, error=StudyInputError)
+            road_mod.road_name(r, road_mod.ISO8608_CLASSES, error=StudyInputError)
         for s in self.seat:
             if s not in vehicle.SEATS:
                 raise StudyInputError(f"seat {s!r}: allowed are {', '.join(vehicle.SEATS)}")
@@ -195,6 +196,15 @@ class SweepSpec:
             road=tuple(str(r).upper() for r in self.road),
             speed=tuple(float(v) for v in self.speed),
             backrest_deg=tuple(float(v) for v in self.backrest_deg),
+        )
+
+    def describe(self, backend: str) -> str:
+        """``sweep: 4 points (2 speed x 2 road x 1 seat x 1 backrest_deg), serial``."""
+        n = len(self.points())
+        return (
+            f"sweep: {n} points ({' x '.join(f'{len(getattr(self, a))} {a}' for a in AXES)}"
+            + "".join(f" x {len(v)} {k}" for k, v in self.fields)
+            + f"), {backend}"
         )
 
     def points(self) -> list[dict]:
@@ -304,9 +314,10 @@ def sweep_point(params: dict, index: int, seed: int) -> dict:
 # ---------------------------------------------------------------------------------------
 
 
-@dataclass(frozen=True)
-class SweepResult:
-    """The table and the provenance of a sweep.
+@dataclass(frozen=True, eq=False)
+class SweepResult(Result):
+    """The table and the provenance of a sweep: ``sweep.json`` (with ``sweep.csv``,
+    ``sweep.parquet`` and the carpet plot ``carpet_<metric>.png`` beside it).
 
     Attributes
     ----------
@@ -317,17 +328,68 @@ class SweepResult:
         with empty metrics.
     units : dict
         Unit of every column.
+    spec : dict
+        The sweep's axes and ride conditions (JSON key ``sweep``).
     provenance : dict
         The runner's record (seeds, code version, backend, failed runs).
-    spec : dict
-        The sweep's axes and ride conditions (JSON-ready).
+    parameter_files : dict or None
+        The parameter files used and their copies (set by the command).
+    versions : dict or None
+        The versions of the code and its dependencies.
+    files : tuple of str
+        The files written beside ``sweep.json``.
+    metric : str
+        The metric of the carpet plot.
     """
 
-    columns: tuple[str, ...]
-    rows: list[dict]
-    units: dict
-    provenance: dict
-    spec: dict
+    json_name: ClassVar[str] = "sweep.json"
+
+    columns: tuple[str, ...] = value(unit="")
+    rows: list[dict[str, Any]] = value(unit="", doc="units of each column in `units`")
+    units: dict[str, str] = value(unit="")
+    spec: dict[str, Any] = value(unit="", key="sweep")
+    provenance: dict[str, Any] = value(unit="")
+    parameter_files: dict[str, Any] | None = value(unit="", default=None)
+    versions: dict[str, Any] | None = value(unit="", default=None)
+    files: tuple[str, ...] = value(unit="", default=("sweep.csv", "sweep.parquet"))
+    metric: str = value(unit="", default="a_v")
+
+    @property
+    def failed(self) -> list[dict]:
+        """The rows of the failed points."""
+        return [r for r in self.rows if r["status"] != "ok"]
+
+    @property
+    def exit_code(self) -> int:
+        """1 if a point failed, else 0."""
+        return 1 if self.failed else 0
+
+    def write_files(self, folder) -> list[Path]:
+        """``sweep.csv`` and ``sweep.parquet``."""
+        return [
+            write_csv(self, Path(folder) / "sweep.csv"),
+            write_parquet(self, Path(folder) / "sweep.parquet"),
+        ]
+
+    def plot(self, folder) -> list[Path]:
+        """``carpet_<metric>.png`` (nothing when every point failed)."""
+        path = carpet_plot(self, self.metric, Path(folder) / f"carpet_{self.metric}.png")
+        return [] if path is None else [path]
+
+    def summary(self) -> str:
+        """The points run, failed and reused, then one line per distinct error."""
+        n = len(self.rows)
+        plot = [f for f in self.files if f.startswith("carpet_")]
+        lines = [
+            "wrote sweep.csv, sweep.parquet, sweep.json"
+            + (f", {plot[0]}" if plot else " (no carpet plot: every point failed)")
+            + f" ({n} points, {len(self.failed)} failed, "
+            f"{self.provenance.get('n_reused', 0)} reused)"
+        ]
+        lines += [f"  {line}" for line in failure_lines(self)]
+        if self.failed:
+            lines.append("  (the error column of sweep.csv holds each full message)")
+        return "\n".join(lines)
 
 
 def runner_params(spec: SweepSpec) -> dict:
@@ -353,8 +415,31 @@ def run(
     scheduler: str | None = None,
     progress: bool | Callable = False,
     retry_failed: bool = False,
+    metric: str = "a_v",
 ) -> SweepResult:
-    """Run (or resume) the sweep; stored runs go to ``out/runs/`` (see the runner)."""
+    """Run (or resume) the sweep; stored runs go to ``out/runs/`` (see the runner).
+
+    Parameters
+    ----------
+    spec : SweepSpec
+        The grid and the ride conditions.
+    out : path
+        The result folder (runs stored under ``out/runs``).
+    backend, workers, scheduler
+        The study runner's executor.
+    progress : callable, optional
+        ``progress(done, total, what)`` after every point.
+    retry_failed : bool
+        Recompute points stored as failed.
+    metric : str
+        The metric of the carpet plot (one of :data:`METRICS`).
+
+    Returns
+    -------
+    SweepResult
+    """
+    if metric not in METRICS:
+        raise StudyInputError(f"--metric {metric!r}: allowed are {', '.join(METRICS)}")
     spec = spec.validate()
     params = runner_params(spec)
     pts = params["points"]
@@ -406,8 +491,16 @@ def run(
         "mode": spec.mode,
         "n_points": len(pts),
     }
+    ok = any(r["status"] == "ok" for r in rows)
     return SweepResult(
-        columns, rows, {c: units.get(c, "-") for c in columns}, res.provenance(), spec_record
+        columns=columns,
+        rows=rows,
+        units={c: units.get(c, "-") for c in columns},
+        spec=spec_record,
+        provenance=res.provenance(),
+        versions=io.versions(),
+        files=("sweep.csv", "sweep.parquet", *([f"carpet_{metric}.png"] if ok else [])),
+        metric=metric,
     )
 
 
@@ -454,8 +547,7 @@ def write_parquet(result: SweepResult, path: str | Path) -> Path:
 
 def varying_axes(result: SweepResult) -> list[str]:
     """Coordinates that take more than one value, in column order."""
-    coords = [c for c in result.columns[1 : result.columns.index("status")]]
-    return [c for c in coords if len({row[c] for row in result.rows}) > 1]
+    return plots.varying_axes(result.columns, result.rows)
 
 
 def carpet_plot(
@@ -466,64 +558,14 @@ def carpet_plot(
     x: str | None = None,
     family: str | None = None,
 ) -> Path | None:
-    """Carpet plot of `metric`: against axis `x`, one solid curve per value of `family`,
-    dashed grey lines joining the points of equal `x`; other varying axes make one panel
-    per combination. Defaults: the first two varying axes. Failed points are left out;
-    when every point failed there is nothing to draw: no file is written, None returned."""
-    from matplotlib.figure import Figure
-
+    """Carpet plot of `metric` (:func:`ridecomfort_mj.plotting.sweeps.carpet_figure`)
+    written to `path`. Failed points are left out; when every point failed there is
+    nothing to draw: no file is written, None returned."""
     if metric not in METRICS:
         raise StudyInputError(f"metric {metric!r}: allowed are {', '.join(METRICS)}")
     if not any(r["status"] == "ok" for r in result.rows):
         return None
-    vary = varying_axes(result)
-    x = x or (vary[0] if vary else "speed")
-    family = family or next((a for a in vary if a != x), None)
-    rest = [a for a in vary if a not in (x, family)]
-    ok = [r for r in result.rows if r["status"] == "ok"]
-
-    def uniq(key, rows):
-        return list(dict.fromkeys(r[key] for r in rows))
-
-    panels = list(itertools.product(*[uniq(a, result.rows) for a in rest])) or [()]
-    fig = Figure(figsize=(6.5 * min(len(panels), 3), 4.5 * math.ceil(len(panels) / 3)))
-    axes = fig.subplots(math.ceil(len(panels) / 3), min(len(panels), 3), squeeze=False).ravel()
-    xs = uniq(x, result.rows)
-    numeric = all(isinstance(v, (int, float)) for v in xs)
-    pos = {v: (float(v) if numeric else i) for i, v in enumerate(xs)}
-    for ax, combo in zip(axes, panels):
-        rows = [r for r in ok if all(r[a] == v for a, v in zip(rest, combo))]
-        fams = uniq(family, rows) if family else [None]
-        for fv in fams:
-            sel = [r for r in rows if family is None or r[family] == fv]
-            sel.sort(key=lambda r: pos[r[x]])
-            ax.plot(
-                [pos[r[x]] for r in sel],
-                [r[metric] for r in sel],
-                "o-",
-                lw=1.6,
-                label=f"{family} = {fv}" if family else None,
-            )
-        if family:
-            for xv in xs:
-                sel = [r for r in rows if r[x] == xv]
-                order = {v: i for i, v in enumerate(fams)}
-                sel.sort(key=lambda r: order[r[family]])
-                ax.plot([pos[xv]] * len(sel), [r[metric] for r in sel], "--", color="0.6", lw=0.8)
-            ax.legend(fontsize=8)
-        if not numeric:
-            ax.set_xticks(list(pos.values()), [str(v) for v in xs])
-        ax.set_xlabel(f"{x} [{result.units.get(x, '-')}]")
-        ax.set_ylabel(f"{metric} [{result.units.get(metric, '-')}]")
-        ax.set_title(
-            ", ".join(f"{a} = {v}" for a, v in zip(rest, combo))
-            or f"{metric} over the sweep ({len(ok)} of {len(result.rows)} points)",
-            fontsize=9,
-        )
-        ax.grid(True, alpha=0.3)
-    for ax in axes[len(panels) :]:
-        ax.set_visible(False)
-    fig.tight_layout()
+    fig = plots.carpet_figure(result.columns, result.rows, result.units, metric, x=x, family=family)
     return save_figure(fig, path)
 
 

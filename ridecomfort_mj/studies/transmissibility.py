@@ -13,18 +13,28 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from pathlib import Path
+from typing import Any, ClassVar
 
 import mujoco
 import numpy as np
 from mujoco import rollout as mj_rollout
 
+from ridecomfort_mj import io
 from ridecomfort_mj import linearize as lin
 from ridecomfort_mj import passenger as psg
+from ridecomfort_mj.errors import ParameterError
 from ridecomfort_mj.passenger import human_data
-from ridecomfort_mj.passenger.parameters import DISC_DIRECTIONS, DISCS, SEGMENTS
+from ridecomfort_mj.passenger.parameters import (
+    DISC_DIRECTIONS,
+    DISCS,
+    SEGMENTS,
+    PassengerParameters,
+)
+from ridecomfort_mj.plotting import passenger as plots
 from ridecomfort_mj.progress import ProgressCallback
 from ridecomfort_mj.progress import check as check_progress
+from ridecomfort_mj.results import Result, value
 
 CHANNELS = {"L5_z": "acc_L5_z", "L3_z": "acc_L3_z", "head_z": "acc_head_z", "head_x": "acc_head_x"}
 """Transmissibility channels -> sensor entries (world-frame acceleration, gravity excluded).
@@ -442,3 +452,191 @@ def rough_ride_input(spec: RoughRide = RoughRide(), dt: float = 1e-3) -> psg.Sea
         out.append((0.5 - 0.5 * np.cos(np.pi * ramp)) * v)
     W, U, P = out
     return psg.SeatTrackInput(t, W, U, P)
+
+
+# ---------------------------------------------------------------------------------------
+# the study of ``ridecomfort transmissibility``: every part above, one result
+# ---------------------------------------------------------------------------------------
+
+#: The parts of the study: JSON file -> the result field that holds it.
+PARTS = {
+    "transmissibility.json": "transmissibility",
+    "disc_responses.json": "disc_responses",
+    "heave_impulse.json": "heave_impulse",
+    "chain_vs_curvilinear.json": "chain_vs_curvilinear",
+    "equilibrium.json": "equilibrium",
+    "validation.json": "validation",
+}
+
+#: Share of the progress bar of each stage [%] (assumed from their usual cost: the
+#: nonlinear sine runs and the rough ride are the simulations).
+STAGE_SHARES = (
+    ("static equilibrium", 5),
+    ("nonlinear sine runs", 60),
+    ("disc responses", 5),
+    ("heave impulse", 10),
+    ("rough ride", 20),
+)
+
+
+@dataclass(frozen=True, eq=False)
+class TransmissibilityResult(Result):
+    """The passenger validation of Sections 2.8-2.9 (``ridecomfort transmissibility``).
+
+    ``transmissibility_study.json`` holds the six parts and the provenance once; each part
+    is also written as its own file with the provenance merged in, as before
+    (:data:`PARTS`: ``transmissibility.json``, ``disc_responses.json``, ...), with the
+    figures ``transmissibility.png``, ``apparent_mass.png``, ``disc_responses.png`` and
+    ``heave_impulse.png``.
+    """
+
+    json_name: ClassVar[str] = "transmissibility_study.json"
+
+    transmissibility: dict[str, Any] = value(
+        unit="", doc=":func:`transmissibility`: |T| [1], phase [deg], peaks [Hz]"
+    )
+    disc_responses: dict[str, Any] = value(unit="", doc=":func:`disc_frequency_responses`")
+    heave_impulse: dict[str, Any] = value(unit="", doc=":func:`heave_impulse`: t [s], [m]")
+    chain_vs_curvilinear: dict[str, Any] = value(unit="", doc="ride and discs [m]")
+    equilibrium: dict[str, Any] = value(unit="", doc="q0 [m, rad], forces_N [N], residual [N]")
+    validation: dict[str, Any] = value(unit="", doc=":func:`validation`: peaks [Hz], modes")
+    meta: dict[str, Any] = value(unit="", doc="passenger record, parameters, versions")
+
+    @property
+    def apparent_mass_peak_hz(self) -> float:
+        """Hz: the vertical apparent mass's peak frequency."""
+        return float(self.validation["apparent_mass"]["peak_frequency_hz"])
+
+    @property
+    def peaks_hz(self) -> dict[str, float]:
+        """Hz: the peak frequency of the seat-heave transmissibility per channel."""
+        return {ch: float(self.transmissibility[ch]["peak_frequency_hz"]) for ch in CHANNELS}
+
+    def part(self, name: str) -> dict[str, Any]:
+        """The content of part file `name` (a key of :data:`PARTS`): the part and the
+        provenance."""
+        return {**getattr(self, PARTS[name]), **self.meta}
+
+    def write_files(self, folder) -> list[Path]:
+        """The six part files (:data:`PARTS`)."""
+        return [io.atomic_write_json(Path(folder) / name, self.part(name)) for name in PARTS]
+
+    def plot(self, folder) -> list[Path]:
+        """The apparent mass, transmissibility, disc-response and heave-impulse figures."""
+        folder = Path(folder)
+        figures = {
+            "apparent_mass.png": plots.apparent_mass_figure(self.validation),
+            "transmissibility.png": plots.transmissibility_figure(self.transmissibility),
+            "disc_responses.png": plots.disc_response_figure(self.disc_responses),
+            "heave_impulse.png": plots.heave_impulse_figure(self.heave_impulse),
+        }
+        return [io.save_figure(fig, folder / name) for name, fig in figures.items()]
+
+    def summary(self) -> str:
+        """The equilibrium, the peaks table and the apparent mass against published data."""
+        eq, tr = self.equilibrium, self.transmissibility
+        lines = [
+            f"static equilibrium ({eq['method']}, preset {eq['preset']}): residual "
+            f"{eq['residual']:.2e} N, min tangent stiffness eigenvalue "
+            f"{eq['stiffness_eigenvalues_min'][0]:.1f}, step {eq['timestep_s']:g} s; static "
+            f"pad forces lumbar {eq['forces_N']['backrest_lumbar']:.2f} N, thorax "
+            f"{eq['forces_N']['backrest_thorax']:.2f} N",
+            "",
+            f"{'channel':8s} {'peak [Hz]':>10s} {'peak |T|':>9s} {'lin-vs-nonlin |T|':>18s}",
+        ]
+        for ch in CHANNELS:
+            c = tr[ch]
+            lines.append(
+                f"{ch:8s} {c['peak_frequency_hz']:10.2f} {c['peak_magnitude']:9.3f} "
+                f"{100 * c['linear_vs_nonlinear_max_rel_magnitude_diff']:17.2f}%"
+            )
+        am = self.validation["apparent_mass"]
+        band = human_data.APPARENT_MASS_PEAK_FREQUENCY_HZ
+        lines.append(
+            f"apparent mass: peak {am['peak_frequency_hz']:.2f} Hz, |M|/m = "
+            f"{am['peak_normalised']:.2f} (published peak range {band.low:g}-{band.high:g} "
+            f"Hz: {'inside' if am['in_published_peak_frequency_range'] else 'outside'})"
+        )
+        return "\n".join(lines)
+
+
+def run(
+    params: PassengerParameters | None = None,
+    *,
+    n_nonlinear: int = 16,
+    progress: ProgressCallback | None = None,
+) -> TransmissibilityResult:
+    """The passenger validation study of Sections 2.8-2.9: the static equilibrium, the
+    transmissibility (linear and nonlinear), the disc responses, the heave impulse and
+    the joint chain against the spec's curvilinear deflections on a rough ride.
+
+    Parameters
+    ----------
+    params : PassengerParameters, optional
+        The passenger (default: the default preset).
+    n_nonlinear : int
+        Nonlinear sine-run frequencies (>= 2).
+    progress : callable, optional
+        ``progress(done, 100, what)``: the per cent done (:data:`STAGE_SHARES`).
+
+    Returns
+    -------
+    TransmissibilityResult
+    """
+    if n_nonlinear < 2:
+        raise ParameterError(f"--n-nonlinear must be at least 2, got {n_nonlinear}")
+    progress = check_progress(progress)
+    starts, acc = {}, 0
+    for name, share in STAGE_SHARES:
+        starts[name], acc = (acc, share), acc + share
+
+    def stage(name: str):
+        lo, share = starts[name]
+
+        def report(done: int, total: int, what: str) -> None:
+            if progress is not None:
+                progress(lo + (share * done) // max(total, 1), 100, name)
+
+        report(0, 1, name)
+        return report
+
+    params = params if params is not None else PassengerParameters()
+    stage("static equilibrium")
+    pm = psg.load(params)
+    eq = pm.solved_equilibrium()
+    tr = transmissibility(pm, n_nonlinear=n_nonlinear, progress=stage("nonlinear sine runs"))
+    stage("disc responses")
+    disc = disc_frequency_responses(pm)
+    stage("heave impulse")
+    imp = heave_impulse(pm)
+    ride = RoughRide()
+    rough = psg.drive(
+        pm, rough_ride_input(ride, pm.model.opt.timestep), progress=stage("rough ride")
+    )
+    curv = chain_vs_curvilinear(pm, rough)
+    equilibrium = {
+        **psg.equilibrium_record(pm),
+        "forces_N": eq.forces,
+        "residual": eq.residual,
+        "stiffness_eigenvalues_min": eq.stiffness_eigenvalues[:5].tolist(),
+        # each seat contact on the rough ride of chain_vs_curvilinear.json
+        "rough_ride_seat_contacts": psg.contact_summary(rough.signals, eq.forces),
+    }
+    meta = {
+        **psg.passenger_record(pm),
+        "parameters": io.params_dict(params),
+        "versions": io.versions(),
+    }
+    val = validation(pm, tr)
+    if progress is not None:
+        progress(100, 100, "done")
+    plain = io.params_dict  # JSON-ready (arrays to lists), as the files hold them
+    return TransmissibilityResult(
+        transmissibility=plain(tr),
+        disc_responses=plain(disc),
+        heave_impulse=plain(imp),
+        chain_vs_curvilinear=plain({"ride": ride, "discs": curv}),
+        equilibrium=plain(equilibrium),
+        validation=plain(val),
+        meta=plain(meta),
+    )
