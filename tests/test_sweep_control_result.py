@@ -53,7 +53,8 @@ def test_r_sweep_result_round_trips_and_keeps_the_old_keys(tmp_path):
     assert b["peak_force_n"]["hip"] < a["peak_force_n"]["hip"]
     assert 0 < b["arc_reduction_pct"] < a["arc_reduction_pct"]
     lines = r.summary().splitlines()
-    assert len(lines) == 2 and lines[0].startswith("road      A R   1e-04: ARC")
+    assert len(lines) == 2 and lines[0].startswith("road ISO 8608 class A")
+    assert "R   1e-04: ARC" in lines[0] and "R   1e-03: ARC" in lines[1]
 
 
 def test_comfort_result_recommends_by_the_rule():

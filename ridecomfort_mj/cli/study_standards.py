@@ -1,11 +1,6 @@
-"""``ridecomfort study standards``: the standards at their thresholds (spec Table 16).
-
-``ridecomfort study standards --runs 20 --out DIR [--variant dissertation|standard]
-[--vdi-form spectral|line_sum] [--workers N | --scheduler tcp://H:P | --serial] [--seed S]
-[--duration D]`` →
-``DIR/standards.json``, ``DIR/standards.md`` and one result file per road in ``DIR/runs/``
-(rerun the same command to resume): :class:`ridecomfort_mj.studies.standards.StandardsResult`.
-"""
+"""``ridecomfort study standards --runs 20 --out DIR``: the standards at their thresholds
+(spec Table 16), one resumable run per road in ``DIR/runs/``; ``standards.json`` and
+``standards.md`` are :class:`ridecomfort_mj.studies.standards.StandardsResult`'s."""
 
 from __future__ import annotations
 
@@ -14,11 +9,9 @@ from pathlib import Path
 
 from ridecomfort_mj.cli import _common
 from ridecomfort_mj.cli.options import (
+    add_param_options,
     add_passenger_argument,
     add_road_argument,
-)
-from ridecomfort_mj.cli.param_options import (
-    add_param_options,
     copy_param_files,
     study_parameter_specs,
 )

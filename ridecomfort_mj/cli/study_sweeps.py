@@ -12,15 +12,18 @@ points are runs of the study runner under ``--out/runs`` (parallel, resumable).
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
 
 from ridecomfort_mj.cli import _common
-from ridecomfort_mj.cli.control_options import add_observer_argument, check_study_arguments, floats
+from ridecomfort_mj.cli.control_options import (
+    add_observer_argument,
+    add_study_arguments,
+    check_study_arguments,
+    floats,
+)
 from ridecomfort_mj.cli.options import (
     add_executor_options,
     add_passenger_argument,
     add_road_argument,
-    add_seed_argument,
     executor_from_args,
     passenger_parameters_from_args,
 )
@@ -61,10 +64,7 @@ def register_study(sub) -> None:
         else:
             add_road_argument(p, "B")
         p.add_argument(opt, default=default, dest=dest, help=vhelp)
-        p.add_argument("--duration", type=float, default=10.0, help="simulated time [s] (> 0)")
-        p.add_argument("--speed", type=float, default=25.0, help="car speed [m/s]")
-        add_seed_argument(p)
-        p.add_argument("--out", type=Path, required=True, metavar="DIR", help="output directory")
+        add_study_arguments(p)
         add_observer_argument(p)
         p.add_argument(
             "--no-crossover",

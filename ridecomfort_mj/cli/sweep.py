@@ -1,19 +1,7 @@
-"""``ridecomfort sweep``: a full-factorial sweep, one tidy table and a carpet plot.
-
-``ridecomfort sweep --speed 10:40:5 --road A,B,C --seat fl,rr --backrest 0,20
-[--vary vehicle.total_mass=1200,1500] [--vehicle FILE] [--seat-params FILE]
-[--duration 10] [--mode one-way|scene] [--metric a_v] --out DIR`` writes
-
-* ``DIR/sweep.csv`` and ``DIR/sweep.parquet`` - one row per point: coordinates, status,
-  metrics (units in ``sweep.json`` and in the Parquet field metadata);
-* ``DIR/sweep.json`` - axes, units, the runner's provenance (seeds, code version,
-  failed points), the parameter files used;
-* ``DIR/carpet_<metric>.png`` - the carpet plot of ``--metric``;
-* ``DIR/runs/`` - one stored result per point (a rerun resumes; see the study runner).
-
-The physics and the files are :mod:`ridecomfort_mj.studies.sweep`'s (``SweepResult``);
-this module parses.
-"""
+"""``ridecomfort sweep --speed 10:40:5 --roads A,B,C --seat fl,rr --backrest 0,20 [--vary
+vehicle.total_mass=1200,1500] --out DIR``: a full-factorial sweep, resumable under
+``DIR/runs``; the files (``sweep.json``, ``sweep.csv``, ``sweep.parquet``,
+``carpet_<metric>.png``) are :class:`ridecomfort_mj.studies.sweep.SweepResult`'s."""
 
 from __future__ import annotations
 
@@ -24,15 +12,13 @@ from pathlib import Path
 from ridecomfort_mj.cli import _common
 from ridecomfort_mj.cli.options import (
     add_executor_options,
+    add_param_options,
     add_passenger_argument,
     add_road_argument,
     add_seed_argument,
+    copy_param_files,
     executor_from_args,
     passenger_parameters_from_args,
-)
-from ridecomfort_mj.cli.param_options import (
-    add_param_options,
-    copy_param_files,
     vehicle_from_args,
 )
 from ridecomfort_mj.errors import ParameterError
