@@ -9,7 +9,7 @@ its unit in the field's metadata (``value(unit=..., key=...)``), so that
 * ``Result.from_json(text)`` / ``from_dict(d)`` read such a file back into the same typed
   object (arrays come back as ``numpy.ndarray``, tuples as tuples, nested results as
   results): ``type(r).from_json(r.to_json()) == r`` field by field;
-* ``Result.units()`` lists every field's unit (``"1"`` for a ratio or a count, ``""`` for
+* ``Result.field_units()`` lists every field's unit (``"1"`` for a ratio or a count, ``""`` for
   text).
 
 The conversion follows the annotations, so a subclass only declares fields. Supported
@@ -29,7 +29,7 @@ Examples
 {'speed_mps': 20.0, 'arc': 0.5}
 >>> Ride.from_json(r.to_json()) == r
 True
->>> Ride.units()
+>>> Ride.field_units()
 {'speed': 'm/s', 'arc': 'J'}
 """
 
@@ -190,7 +190,7 @@ class Result:
         return cls.from_dict(json.loads(text))
 
     @classmethod
-    def units(cls) -> dict[str, str]:
+    def field_units(cls) -> dict[str, str]:
         """Every field's unit, by field name."""
         return {f.name: f.metadata.get("unit", "") for f in dataclasses.fields(cls)}
 

@@ -74,5 +74,5 @@ def test_unknown_and_missing_keys_are_refused_by_name():
 
 
 def test_units_listed_by_field():
-    assert Outer.units()["pair"] == "Hz"
-    assert Inner.units() == {"rms": "m/s^2", "label": ""}
+    assert Outer.field_units()["pair"] == "Hz"
+    assert Inner.field_units() == {"rms": "m/s^2", "label": ""}

@@ -245,7 +245,7 @@ def passengers(
     """
     out: list[str | PassengerParameters] = [str(n).strip() for n in presets if str(n).strip()]
     for name in out:
-        passenger_preset(name)  # an unknown name fails before any work
+        passenger_preset(str(name))  # an unknown name fails before any work
     base = passenger_preset("initial_settle")
     for text in (str(v).strip() for v in lumbar_preloads):
         if not text:
