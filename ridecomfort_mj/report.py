@@ -14,12 +14,13 @@ of the seat surface, the spine's ARC, and what the active seat gains and costs. 
 
 Spectral estimates (Notes)
 --------------------------
-Welch averaging, Hann window, 50 % overlap, segments of 2 s (0.5 Hz resolution) or a
-quarter of a shorter record. Transmissibility ``H1(f) = G_xy / G_xx`` with x the seat-track vertical
-acceleration and y the body's; coherence ``γ² = |G_xy|² / (G_xx G_yy)`` is drawn beside it
-(the ride excites x, pitch and z together, so γ² < 1 marks where z alone does not explain
-the response). Apparent mass ``M(f) = G_aF / G_aa`` with a the cushion (seat-surface)
-vertical acceleration and F the dynamic force the cushion exerts on the passenger,
+All from :mod:`ridecomfort_mj.metrics.spectra` (Welch, Hann, 50 % overlap, segments of
+2 s, 0.5 Hz bins, or half a record shorter than 4 s). Transmissibility
+``H1(f) = G_xy / G_xx`` with x the seat-track vertical acceleration and y the body's;
+coherence ``γ² = |G_xy|² / (G_xx G_yy)`` is drawn beside it (the ride excites x, pitch
+and z together, so γ² < 1 marks where z alone does not explain the response). Apparent
+mass ``M(f) = G_aF / G_aa`` with a the cushion (seat-surface) vertical acceleration and F
+the dynamic force the cushion exerts on the passenger,
 ``F = F_cushion − m_cushion a_cushion`` (Newton on the cushion mass; the hip actuator, in
 parallel with the cushion, adds its force for an active seat). Its low-frequency limit is
 the passenger's mass above the seat (39.14 kg, Table 1) when the backrest carries no
@@ -38,16 +39,13 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-from scipy import signal
 
 from ridecomfort_mj import __version__
 from ridecomfort_mj.io import atomic_write_bytes
-from ridecomfort_mj.metrics import arc, iso2631, measured, record_evaluation, spectral, weighting
+from ridecomfort_mj.metrics import arc, iso2631, measured, record_evaluation, spectra, weighting
 
 #: Largest video embedded as a data: URI [bytes]; larger ones are shown by frames only.
 MAX_INLINE_VIDEO_BYTES = 12 * 2**20
-#: Welch segment length [s] (module docstring; :mod:`ridecomfort_mj.metrics.spectral`).
-SEGMENT_S = spectral.SEGMENT_S
 #: Axes of the seat surface (ISO 2631-1 basicentric: x forward, y left, z up).
 SEAT_AXES = ("ax", "ay", "az")
 CSP = "default-src 'none'; img-src data:; media-src data:; style-src 'unsafe-inline'"
@@ -157,11 +155,6 @@ def ratings(rec: RideRecord, q0: Mapping[str, float], t_start: float) -> dict:
     }
 
 
-_nperseg = spectral.segment_length
-transmissibility = spectral.transmissibility
-apparent_mass = spectral.apparent_mass
-
-
 def seat_force_on_passenger(rec: RideRecord, cushion_mass: float) -> np.ndarray:
     """Vertical force of the cushion on the passenger, dynamic part [N] (module docstring)."""
     F = np.asarray(rec.signals["force_cushion"], float)
@@ -200,9 +193,7 @@ def psd_figure(records: Sequence[RideRecord], t_start: float):
         top = 0.0
         for i, rec in enumerate(records):
             sel, t = _after(rec, t_start)
-            fs, n = _nperseg(t)
-            x = np.asarray(rec.seat_surface[key])[sel]
-            f, g = signal.welch(x - x.mean(), fs=fs, nperseg=n)
+            f, g = spectra.psd(t, np.asarray(rec.seat_surface[key])[sel])
             keep = (f >= 0.25) & (f <= 80)
             ax.loglog(
                 f[keep], g[keep], color=f"C{i}", label=f"{rec.label} (unweighted)", **_overlay(i)
@@ -245,7 +236,7 @@ def transmissibility_figure(
         sel, t = _after(rec, t_start)
         x = np.asarray(rec.signals["acc_seat_track_z"])[sel]
         for j, s in enumerate(sites):
-            f, h, coh = transmissibility(t, x, np.asarray(rec.signals[f"acc_{s}_z"])[sel])
+            f, h, coh = spectra.transmissibility(t, x, np.asarray(rec.signals[f"acc_{s}_z"])[sel])
             keep = (f >= 0.5) & (f <= 20)
             sty = _overlay(i)
             ax.plot(f[keep], h[keep], color=f"C{j}", label=f"{s}, {rec.label}", **sty)
@@ -271,7 +262,7 @@ def apparent_mass_figure(
     """|M(f)| of the passenger at the seat surface (vertical), with `corridor` if given."""
     sel, t = _after(rec, t_start)
     F = seat_force_on_passenger(rec, cushion_mass)[sel]
-    f, m, _coh = apparent_mass(t, np.asarray(rec.signals["acc_cushion_z"])[sel], F)
+    f, m, _coh = spectra.apparent_mass(t, np.asarray(rec.signals["acc_cushion_z"])[sel], F)
     keep = (f >= 0.5) & (f <= 20)
     fig = _figure(10, 5.5)
     ax, axp = fig.subplots(2, 1, sharex=True, gridspec_kw={"height_ratios": [3, 1.3]})
@@ -624,7 +615,6 @@ __all__ = [
     "RideRecord",
     "Section",
     "active_seat_cost",
-    "apparent_mass",
     "apparent_mass_figure",
     "evaluation_axes_html",
     "evaluation_report",
@@ -638,7 +628,6 @@ __all__ = [
     "render_html",
     "ride_report",
     "seat_force_on_passenger",
-    "transmissibility",
     "transmissibility_figure",
     "verdict_html",
     "video_frames",

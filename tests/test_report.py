@@ -17,6 +17,7 @@ from scipy import signal
 
 from ridecomfort_mj import report
 from ridecomfort_mj.cli import main
+from ridecomfort_mj.metrics import spectra
 
 CHROMIUM = next(
     (shutil.which(b) for b in ("chromium", "chromium-browser", "google-chrome") if shutil.which(b)),
@@ -54,7 +55,7 @@ def _closed_form(f, m, k, c):
 
 def test_transmissibility_and_apparent_mass_match_the_sdof_closed_form():
     t, a, y, F, (m, k, c) = _sdof()
-    f, h, coh = report.transmissibility(t, a, y)
+    f, h, coh = spectra.transmissibility(t, a, y)
     band = (f >= 1) & (f <= 15)
     # 2 s segments (0.5 Hz) smear the 5 Hz peak (resolution bias, coherence 0.97 there):
     # 7 % within 1.5 Hz of it, 2 % elsewhere
@@ -62,7 +63,7 @@ def test_transmissibility_and_apparent_mass_match_the_sdof_closed_form():
     exact = np.abs(_closed_form(f[band], m, k, c))
     assert np.all(np.abs(h[band] / exact - 1) <= tol)
     assert coh[band].min() > 0.95
-    f, M, _ = report.apparent_mass(t, a, F)
+    f, M, _ = spectra.apparent_mass(t, a, F)
     exact = m * _closed_form(f[band], m, k, c)
     assert np.all(np.abs(np.abs(M[band]) / np.abs(exact) - 1) <= tol)
     # phase: the force leads the base acceleration below resonance (damper), lags above
@@ -72,7 +73,7 @@ def test_transmissibility_and_apparent_mass_match_the_sdof_closed_form():
 def test_apparent_mass_of_a_rigid_body_is_its_mass():
     t = np.arange(0, 20, 1e-3)
     a = np.random.default_rng(0).standard_normal(t.size)
-    _f, M, coh = report.apparent_mass(t, a, 39.14 * a + 5.0)  # a static load does not count
+    _f, M, coh = spectra.apparent_mass(t, a, 39.14 * a + 5.0)  # a static load does not count
     assert np.allclose(M[1:], 39.14, rtol=1e-9) and np.allclose(coh[1:], 1.0)
 
 
@@ -306,7 +307,7 @@ def test_passenger_apparent_mass_tends_to_its_mass_above_the_seat():
     assert np.mean(dr.signals["force_cushion"]) == pytest.approx((m_above + m_c) * 9.81, rel=2e-3)
     rec = report.RideRecord("vertical", dr.t, {}, dr.signals)
     sel = dr.t >= 1.0
-    f, M, coh = report.apparent_mass(
+    f, M, coh = spectra.apparent_mass(
         dr.t[sel],
         np.asarray(dr.signals["acc_cushion_z"])[sel],
         report.seat_force_on_passenger(rec, m_c)[sel],

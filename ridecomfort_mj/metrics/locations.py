@@ -41,7 +41,7 @@ import numpy as np
 
 from ridecomfort_mj.errors import ParameterError
 from ridecomfort_mj.io import records
-from ridecomfort_mj.metrics import iso2631, measured, octave, spectral
+from ridecomfort_mj.metrics import iso2631, measured, octave, spectra
 from ridecomfort_mj.metrics.weighting import apply_weighting
 
 #: location -> (channel prefix, weightings, comfort factors)
@@ -141,12 +141,12 @@ def seat_transfer_function(seat, floor, fs: float, band=TRANSFER_BAND) -> dict:
     Returns
     -------
     dict
-        ``f_hz``, ``gain`` [-], ``coherence`` [-] (Welch, :mod:`~.spectral`), and the
+        ``f_hz``, ``gain`` [-], ``coherence`` [-] (Welch, :mod:`~.spectra`), and the
         resonance ``peak_hz``, ``peak_gain`` among points with coherence >= 0.8 (assumed:
         below it the floor input does not explain the seat response).
     """
     t = np.arange(np.size(floor)) / fs
-    f, gxx, gxy, coh = spectral.cross_spectra(t, floor, seat)
+    f, gxx, gxy, coh = spectra.cross_spectra(t, floor, seat)
     keep = (f >= band[0]) & (f <= band[1])
     f, gxx, gxy, coh = f[keep], gxx[keep], gxy[keep], coh[keep]
     # no floor input at a frequency, no ratio there (None): below 1e-6 of the peak input

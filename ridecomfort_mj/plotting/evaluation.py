@@ -11,6 +11,16 @@ import numpy as np
 from ridecomfort_mj.plotting.core import figure
 
 
+def _save(fig, path):
+    """PNG of `fig` at 110 dpi to `path` (a file name, or a binary file object such as
+    ``io.BytesIO``); returns the file name or the object."""
+    if hasattr(path, "write"):
+        fig.savefig(path, dpi=110, format="png")
+        return path
+    fig.savefig(os.fspath(path), dpi=110, format="png")
+    return os.fspath(path)
+
+
 def _figure(nrows: int, width: float = 9.0, height_per_row: float = 2.4):
     return figure(nrows, width, height_per_row)
 
@@ -36,8 +46,7 @@ def plot_third_octave(bands: dict, path) -> str:
     )
     ax.grid(alpha=0.3, which="both")
     ax.legend(fontsize=7, ncol=3)
-    fig.savefig(os.fspath(path), dpi=110)
-    return os.fspath(path)
+    return _save(fig, path)
 
 
 def plot_running_rms(running: dict, path) -> str:
@@ -55,8 +64,7 @@ def plot_running_rms(running: dict, path) -> str:
     )
     ax.grid(alpha=0.3)
     ax.legend(fontsize=7, ncol=3)
-    fig.savefig(os.fspath(path), dpi=110)
-    return os.fspath(path)
+    return _save(fig, path)
 
 
 def plot_drive(t, deflections: dict, t_arc, arc_running, t_start: float, path) -> str:
@@ -86,8 +94,7 @@ def plot_drive(t, deflections: dict, t_arc, arc_running, t_start: float, path) -
     ax[1].set(xlabel="t [s]", ylabel="running ARC (Eq. 84) [s]")
     for a in ax:
         a.grid(alpha=0.3)
-    fig.savefig(os.fspath(path), dpi=110)
-    return os.fspath(path)
+    return _save(fig, path)
 
 
 def plot_seat_transmissibility(seat: dict, path) -> str:
@@ -116,5 +123,45 @@ def plot_seat_transmissibility(seat: dict, path) -> str:
     ax[1].set(xlabel="f [Hz]", ylabel="coherence γ² [-]", ylim=(0, 1.05))
     for a in ax:
         a.grid(alpha=0.3, which="both")
-    fig.savefig(os.fspath(path), dpi=110)
-    return os.fspath(path)
+    return _save(fig, path)
+
+
+#: The figures of one evaluation, in drawing order, with their captions in report.html.
+CAPTIONS: dict[str, str] = {
+    "third_octave.png": "Unweighted one-third-octave band r.m.s. of every channel",
+    "running_rms.png": "ISO 2631-1 running r.m.s. (1 s) of the weighted channels",
+    "seat_transmissibility.png": "Seat transmissibility, seat pad over floor (ISO "
+    "10326-1 style H1 estimate) with its coherence",
+    "drive.png": "The six ARC deflections about q0 and the running ARC (passenger driven "
+    "by the floor)",
+}
+
+
+def figure_names(evaluation: dict, drive: bool) -> list[str]:
+    """The figures an evaluation dict has data for: bands and running r.m.s. always, the
+    seat transmissibility with a floor channel, the drive with ``--drive``."""
+    names = ["third_octave.png", "running_rms.png"]
+    if any(s.get("transmissibility") for s in evaluation.get("seat", {}).values()):
+        names.append("seat_transmissibility.png")
+    if drive:
+        names.append("drive.png")
+    return names
+
+
+def draw(name: str, evaluation: dict, arrays: dict, target):
+    """Draw figure `name` (a key of :data:`CAPTIONS`) of one evaluation into `target` (a
+    path or a binary file). `arrays`: ``bands`` (the one-third-octave bands), ``running_rms``
+    (channel -> (t, r.m.s.)) and, for
+    the drive, ``drive`` = (t, deflections about q0, t of the running ARC, running ARC)."""
+    if name == "third_octave.png":
+        return plot_third_octave(arrays["bands"], target)
+    if name == "running_rms.png":
+        return plot_running_rms(arrays["running_rms"], target)
+    if name == "seat_transmissibility.png":
+        return plot_seat_transmissibility(evaluation["seat"], target)
+    if name == "drive.png":
+        t, deflections, t_arc, arc_running = arrays["drive"]
+        return plot_drive(
+            t, deflections, t_arc, arc_running, evaluation["drive"]["t_start"], target
+        )
+    raise ValueError(f"unknown evaluation figure {name!r}; known: {', '.join(CAPTIONS)}")

@@ -8,8 +8,8 @@ from __future__ import annotations
 import os
 
 import numpy as np
-from scipy import signal
 
+from ridecomfort_mj.metrics import spectra
 from ridecomfort_mj.plotting.core import figure
 
 #: Decades of PSD shown below the largest value in ``spectra.png`` (1e-6 of the peak PSD is
@@ -43,16 +43,16 @@ def plot_signals(t, raw: dict, weighted: dict, path) -> str:
 
 
 def plot_spectra(fs: float, raw: dict, weighted: dict, path) -> str:
-    """Welch power spectral densities of raw and weighted signals → PNG ``path``; the
-    y-axis spans :data:`SPECTRA_DECADES` decades below the largest PSD."""
+    """Welch power spectral densities (:func:`ridecomfort_mj.metrics.spectra.psd`) of raw
+    and weighted signals → PNG ``path``; the y-axis spans :data:`SPECTRA_DECADES` decades
+    below the largest PSD."""
     cols = sorted(raw)
     fig = new_figure(len(cols))
     axes = fig.subplots(len(cols), 1, sharex=True, squeeze=False)[:, 0]
     for ax, c in zip(axes, cols):
-        n = len(raw[c])
-        nper = int(min(n, max(256, 2 ** int(np.log2(max(fs * 8, 256))))))
-        f, p_raw = signal.welch(raw[c] - np.mean(raw[c]), fs=fs, nperseg=nper)
-        _, p_w = signal.welch(weighted[c], fs=fs, nperseg=nper)
+        t = np.arange(len(raw[c])) / fs
+        f, p_raw = spectra.psd(t, raw[c])
+        _, p_w = spectra.psd(t, weighted[c])
         keep = f > 0
         ax.loglog(f[keep], p_raw[keep], lw=0.8, color="0.5", label="raw")
         ax.loglog(f[keep], p_w[keep], lw=0.9, color="C0", label="weighted")

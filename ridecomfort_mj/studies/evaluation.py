@@ -1,0 +1,550 @@
+"""Measured records in, typed results out: what ``ridecomfort evaluate`` and
+``ridecomfort metrics`` compute, as two library calls.
+
+:func:`evaluate` reads every record of an :class:`EvaluateConfig` (channel map, units,
+window: :mod:`ridecomfort_mj.metrics.record_evaluation`), checks each is plausible
+(:func:`ridecomfort_mj.plausibility.check_record`; with ``strict`` a warning is a
+:class:`~ridecomfort_mj.errors.ParameterError` before any rating), rates it
+(:func:`~ridecomfort_mj.metrics.record_evaluation.evaluate_record`) and, with ``drive``,
+drives the passenger with the floor accelerations
+(:mod:`ridecomfort_mj.passenger.measured_input`). One record gives an
+:class:`EvaluationResult` (``evaluation.json``, ``report.html``, figures); several give an
+:class:`EvaluationTableResult` (each record's files in its own sub-folder, ``table.csv``,
+``table.html`` and ``table.json``).
+
+:func:`measure` rates one CSV the way ``ridecomfort metrics`` does and returns a
+:class:`MetricsResult` (``metrics.json`` and its figures).
+
+The JSON files keep the keys they had: a result's typed fields are written under their
+keys, the keys not yet typed sit in its ``extra`` dict and are written beside them at the
+top level; arrays for the figures are kept on the result (``figures``) but never written.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import io
+import os
+from collections.abc import Mapping
+from functools import cached_property
+from pathlib import Path
+from typing import Any, ClassVar
+
+import numpy
+import scipy
+
+from ridecomfort_mj import __version__, passenger, plausibility, report
+from ridecomfort_mj.errors import ParameterError
+from ridecomfort_mj.io import atomic_write_bytes, records, versions
+from ridecomfort_mj.metrics import locations, measured, record_evaluation
+from ridecomfort_mj.passenger import measured_input
+from ridecomfort_mj.plotting import evaluation as evaluation_plots
+from ridecomfort_mj.plotting import metrics as metrics_plots
+from ridecomfort_mj.results import Result, value
+
+clean_json = record_evaluation.clean_json
+
+
+def _optional(unit: str = "", doc: str = ""):
+    """A field left out of the file when None (the key was absent before)."""
+    return dataclasses.field(
+        default=None, metadata={"unit": unit, "key": None, "doc": doc, "omit_none": True}
+    )
+
+
+def _transient(doc: str):
+    """Arrays for the figures: kept on the result, never written."""
+    return dataclasses.field(
+        default=None,
+        compare=False,
+        repr=False,
+        metadata={"unit": "", "key": None, "doc": doc, "transient": True},
+    )
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class _FileResult(Result):
+    """A result whose file has more keys than its typed fields (module docstring)."""
+
+    @classmethod
+    def _written(cls) -> list[dataclasses.Field]:
+        return [
+            f
+            for f in dataclasses.fields(cls)
+            if not f.metadata.get("transient") and f.name != "extra"
+        ]
+
+    def to_dict(self) -> dict[str, Any]:
+        """The file's dict: typed fields under their keys, then the ``extra`` keys."""
+        out: dict[str, Any] = {}
+        for f in self._written():
+            v = getattr(self, f.name)
+            if v is None and f.metadata.get("omit_none"):
+                continue
+            out[f.metadata.get("key") or f.name] = clean_json(v)
+        out.update(clean_json(getattr(self, "extra", None) or {}))
+        return out
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]):
+        """The result of a file written by :meth:`to_dict` (unknown keys go to ``extra``)."""
+        if not isinstance(data, dict):
+            raise ParameterError(f"{cls.__name__}: expected a JSON object, got {type(data)}")
+        keys = {f.metadata.get("key") or f.name for f in cls._written()}
+        typed = {k: v for k, v in data.items() if k in keys}
+        extra = {k: v for k, v in data.items() if k not in keys}
+        return super().from_dict({**typed, "extra": extra})
+
+    def __eq__(self, other: object) -> bool:
+        if type(other) is not type(self):
+            return NotImplemented
+        return self.to_dict() == other.to_dict()
+
+    __hash__ = None  # type: ignore[assignment]
+
+
+# ---------------------------------------------------------------------------------------
+# evaluate
+# ---------------------------------------------------------------------------------------
+
+
+@dataclasses.dataclass(frozen=True)
+class EvaluateConfig:
+    """What ``ridecomfort evaluate`` was asked (each field is the option of that name).
+
+    Attributes
+    ----------
+    files : tuple of str
+        The records (.csv, .mat, .tdms, .mf4/.mdf).
+    mapping, units, fs, window, fmt
+        ``--map``, ``--units``, ``--fs`` [Hz], ``--window`` and ``--format``
+        (:func:`ridecomfort_mj.metrics.record_evaluation.channel_map`, ``read``).
+    exposure_hours : float
+        Daily exposure [h] (health zone, A(8), ISO 2631-5).
+    method : str
+        Weighting implementation, ``"fft"`` or ``"iir"``.
+    f_max : float or None
+        Highest frequency evaluated [Hz].
+    spinal_history : dict or None
+        ISO 2631-5 Annex C exposure history (``iso2631_5.assess`` keywords).
+    strict : bool
+        A plausibility warning fails (nothing written).
+    drive : PassengerParameters or None
+        Drive this passenger with the floor accelerations (``None``: no drive).
+    passenger_label : str or None
+        The ``--passenger`` value as given (recorded in ``drive.passenger``).
+    neck_deflection : str
+        Reading of the neck's deflection for ARC.
+    plots : bool
+        List (and draw) the figures.
+    """
+
+    files: tuple[str, ...]
+    mapping: str | None = None
+    units: str | None = None
+    fs: float | None = None
+    window: str | None = None
+    fmt: str | None = None
+    exposure_hours: float = 8.0
+    method: str = "fft"
+    f_max: float | None = None
+    spinal_history: Mapping | None = None
+    strict: bool = False
+    drive: Any = None
+    passenger_label: str | None = None
+    neck_deflection: str = passenger.DEFAULT_NECK_READING
+    plots: bool = True
+
+    def channel_map(self) -> records.ChannelMap:
+        """The channel map of ``mapping``, ``units``, ``fs``."""
+        return record_evaluation.channel_map(self.mapping, self.units, self.fs)
+
+    def parameters(self) -> dict[str, Any]:
+        """``produced_by.parameters`` of the evaluation file."""
+        cmap = self.channel_map()
+        return {
+            "map": cmap.columns,
+            "units": cmap.units,
+            "fs": cmap.fs,
+            "window": self.window,
+            "exposure_hours": self.exposure_hours,
+            "method": self.method,
+            "f_max_hz": self.f_max,
+            "drive": self.drive is not None,
+            "strict": bool(self.strict),
+            "iso2631_5_history": dict(self.spinal_history) if self.spinal_history else None,
+        }
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class EvaluationResult(_FileResult):
+    """One measured record rated at every location it has (``evaluation.json``).
+
+    Typed fields are the headline numbers; ``extra`` holds ``seat_back``, ``feet``,
+    ``seat`` (SEAT % and transmissibility per axis), ``point_a_v_comfort`` and
+    ``third_octave`` as the file has always had them.
+    """
+
+    json_name: ClassVar[str] = "evaluation.json"
+
+    record: dict[str, Any] = value(doc="source, window, channels and their units")
+    overall_a_v_comfort: float | None = value(
+        unit="m/s^2", doc="ISO 2631-1 overall vibration total value of all locations"
+    )
+    overall_comfort_reaction: tuple[str, ...] = value(doc="ISO 2631-1 Annex C reactions")
+    plausibility_warnings: list[dict[str, Any]] = value(doc="implausible values found")
+    produced_by: dict[str, Any] = value(doc="command, versions and parameters")
+    seat_pad: dict[str, Any] | None = _optional(doc="every metric of the seat pad")  # noqa: RUF009
+    drive: dict[str, Any] | None = _optional(doc="the driven passenger: ARC, deflections")  # noqa: RUF009
+    plots: tuple[str, ...] | None = _optional(doc="the figures' file names")
+    extra: dict[str, Any] | None = value(default=None, doc="the keys not yet typed")
+    figures: Any = _transient("arrays of the figures (bands, running r.m.s., drive)")  # noqa: RUF009
+    warning_lines: tuple[str, ...] = _transient("plausibility warnings, one line each")
+
+    @property
+    def arc_eq84(self) -> float | None:
+        """ARC (Eq. 84) of the driven passenger [s], or None without ``drive``."""
+        return None if self.drive is None else self.drive.get("arc_eq84")
+
+    @cached_property
+    def _pngs(self) -> dict[str, bytes]:
+        if self.plots and self.figures is None:
+            raise ParameterError(
+                "this evaluation was read from a file: its figures need the arrays of a "
+                "fresh evaluation (run ridecomfort evaluate again)"
+            )
+        out = {}
+        for name in self.plots or ():
+            buf = io.BytesIO()
+            evaluation_plots.draw(name, self.to_dict(), self.figures, buf)
+            out[name] = buf.getvalue()
+        return out
+
+    def plot(self, folder: str | os.PathLike) -> list[Path]:
+        """Write the figures named in ``plots`` into `folder`; returns their paths."""
+        paths = []
+        for name, png in self._pngs.items():
+            atomic_write_bytes(Path(folder) / name, png)
+            paths.append(Path(folder) / name)
+        return paths
+
+    def write_files(self, folder: str | os.PathLike) -> list[Path]:
+        """``report.html``: the verdict and the figures inline."""
+        path = Path(folder) / "report.html"
+        captions = evaluation_plots.CAPTIONS
+        report.evaluation_report(
+            path, self.to_dict(), [(png, captions.get(n, "")) for n, png in self._pngs.items()]
+        )
+        return [path]
+
+    def summary(self) -> str:
+        """The one-screen console text."""
+        return "\n".join(record_evaluation.evaluation_summary_lines(self.to_dict()))
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class EvaluationTableResult(Result):
+    """Several records: one :class:`EvaluationResult` each (in its sub-folder) and the
+    table of all of them (``table.json``, ``table.csv``, ``table.html``)."""
+
+    json_name: ClassVar[str] = "table.json"
+
+    columns: tuple[tuple[str, str], ...] = value(doc="(column, unit) of the table")
+    rows: list[dict[str, Any]] = value(doc="one row per record (column -> value)")
+    evaluations: Any = _transient("folder -> EvaluationResult")  # noqa: RUF009
+
+    def to_dict(self) -> dict[str, Any]:
+        """``columns`` and ``rows`` (the records' own files are in their folders)."""
+        return {"columns": [list(c) for c in self.columns], "rows": clean_json(self.rows)}
+
+    def __eq__(self, other: object) -> bool:
+        if type(other) is not type(self):
+            return NotImplemented
+        return self.to_dict() == other.to_dict()
+
+    __hash__ = None  # type: ignore[assignment]
+
+    def write_files(self, folder: str | os.PathLike) -> list[Path]:
+        """Each record's folder (its JSON and report), ``table.csv`` and ``table.html``."""
+        folder = Path(folder)
+        for name, ev in (self.evaluations or {}).items():
+            (folder / name).mkdir()
+            atomic_write_bytes(folder / name / ev.json_name, (ev.to_json() + "\n").encode())
+            ev.write_files(folder / name)
+        atomic_write_bytes(folder / "table.csv", record_evaluation.table_csv(self.rows).encode())
+        report.evaluation_table_report(folder / "table.html", self.rows)
+        return [folder / "table.csv", folder / "table.html"]
+
+    def plot(self, folder: str | os.PathLike) -> list[Path]:
+        """Each record's figures in its sub-folder."""
+        return [p for n, ev in (self.evaluations or {}).items() for p in ev.plot(Path(folder) / n)]
+
+    @property
+    def warning_lines(self) -> tuple[str, ...]:
+        return tuple(ln for ev in (self.evaluations or {}).values() for ln in ev.warning_lines)
+
+    def summary(self) -> str:
+        """Each record's summary, then where the table is."""
+        parts = [f"{n}/:\n{ev.summary()}" for n, ev in (self.evaluations or {}).items()]
+        return "\n".join(parts)
+
+
+def _record_warnings(rec) -> list:
+    angular = frozenset(c for c in rec.channels if records.unit_kind(c) == "angular")
+    return plausibility.check_record(rec.channels, angular=angular)
+
+
+def read_records(cfg: EvaluateConfig) -> dict[str, tuple[records.Record, list]]:
+    """Every record of `cfg` read and checked before any rating: path -> (record,
+    plausibility warnings). With ``strict`` a warning raises :class:`ParameterError`."""
+    cmap = cfg.channel_map()
+    out = {}
+    for path in cfg.files:
+        rec = record_evaluation.read(path, cmap, fmt=cfg.fmt, window=cfg.window)
+        warnings = _record_warnings(rec)
+        name = os.path.basename(path)
+        plausibility.raise_if_strict(warnings, cfg.strict, f"record {name}", ParameterError)
+        out[path] = (rec, warnings)
+    return out
+
+
+def evaluate_one(
+    cfg: EvaluateConfig, path: str, rec: records.Record, warnings=None, *, progress=None
+) -> EvaluationResult:
+    """The :class:`EvaluationResult` of record `rec` (read from `path`) under `cfg`."""
+    warnings = list(_record_warnings(rec) if warnings is None else warnings)
+    lines = [f"{os.path.basename(path)}: {ln}" for ln in plausibility.lines(warnings)]
+    ev, arrays = record_evaluation.evaluate_record(
+        rec,
+        exposure_duration=cfg.exposure_hours * 3600.0,
+        method=cfg.method,
+        f_max=cfg.f_max,
+        spinal_history=cfg.spinal_history,
+    )
+    figures: dict[str, Any] = {"bands": arrays["bands"], "running_rms": arrays["running_rms"]}
+    drive = None
+    if cfg.drive is not None:
+        inp = measured_input.velocities_from_accelerations(
+            rec.t,
+            heave=rec.channels.get("floor_az"),
+            cruise=rec.channels.get("floor_ax"),
+            pitch=rec.channels.get("floor_ry"),
+        )
+        pm = passenger.load(cfg.drive)
+        run = passenger.drive(pm, inp, progress=progress)
+        what = f"the passenger driven by {os.path.basename(path)}"
+        drive_warnings = plausibility.check_passenger_run(run.signals, pm.q0, what)
+        lines += plausibility.lines(drive_warnings)
+        warnings += drive_warnings
+        drive, (t_arc, arc_run) = measured_input.drive_summary(
+            pm, run, neck_deflection=cfg.neck_deflection
+        )
+        drive["inputs"] = {k: k in rec.channels for k in ("floor_az", "floor_ax", "floor_ry")}
+        drive["highpass_hz"] = measured_input.HIGHPASS_HZ
+        keys = [f"{d}_{k}" for d in ("L5S1", "L4L5") for k in ("axial", "shear", "rotary")]
+        figures["drive"] = (run.t, {k: run.signals[k] - pm.q0[k] for k in keys}, t_arc, arc_run)
+        drive["passenger"] = str(cfg.passenger_label)
+    plausibility.raise_if_strict(warnings, cfg.strict, "the evaluation")
+    ev = clean_json(ev)
+    plots = evaluation_plots.figure_names(ev, drive is not None) if cfg.plots else None
+    typed = (
+        "record",
+        "overall_a_v_comfort",
+        "overall_comfort_reaction",
+        "seat_pad",
+    )
+    return EvaluationResult(
+        record=ev["record"],
+        overall_a_v_comfort=ev["overall_a_v_comfort"],
+        overall_comfort_reaction=tuple(ev["overall_comfort_reaction"]),
+        plausibility_warnings=[w.to_json() for w in warnings],
+        produced_by=clean_json(
+            {
+                "command": "ridecomfort evaluate",
+                "ridecomfort_mj": __version__,
+                "versions": versions(),
+                "parameters": cfg.parameters(),
+            }
+        ),
+        seat_pad=ev.get("seat_pad"),
+        drive=clean_json(drive),
+        plots=tuple(plots) if plots is not None else None,
+        extra={k: v for k, v in ev.items() if k not in typed},
+        figures=figures,
+        warning_lines=tuple(lines),
+    )
+
+
+def evaluate(cfg: EvaluateConfig, *, progress=None) -> EvaluationResult | EvaluationTableResult:
+    """Rate every record of `cfg`: one record, its :class:`EvaluationResult`; several, an
+    :class:`EvaluationTableResult`.
+
+    Parameters
+    ----------
+    cfg : EvaluateConfig
+        The records and the options.
+    progress : callable or None
+        The drive's progress (:mod:`ridecomfort_mj.progress`), with ``cfg.drive``.
+
+    Returns
+    -------
+    EvaluationResult or EvaluationTableResult
+    """
+    recs = read_records(cfg)
+    if len(cfg.files) == 1:
+        path = cfg.files[0]
+        return evaluate_one(cfg, path, *recs[path], progress=progress)
+    names = record_evaluation.folder_names(list(recs))
+    evaluations, rows = {}, []
+    for path, (rec, warnings) in recs.items():
+        ev = evaluate_one(cfg, path, rec, warnings, progress=progress)
+        evaluations[names[path]] = ev
+        row = record_evaluation.table_row(ev.to_dict())
+        row["folder"] = names[path]
+        rows.append(row)
+    return EvaluationTableResult(
+        columns=tuple((n, u) for n, u, _ in record_evaluation.TABLE_COLUMNS),
+        rows=rows,
+        evaluations=evaluations,
+    )
+
+
+# ---------------------------------------------------------------------------------------
+# metrics
+# ---------------------------------------------------------------------------------------
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class MetricsResult(_FileResult):
+    """Every seat-pad metric of one CSV record (``metrics.json``); ``extra`` holds the
+    per-axis figures, the other standards and the other locations as the file has them."""
+
+    json_name: ClassVar[str] = "metrics.json"
+
+    record: dict[str, Any] = value(doc="source, rate, duration, samples")
+    plausibility_warnings: list[dict[str, Any]] = value(doc="implausible values found")
+    produced_by: dict[str, Any] = value(doc="command, versions and parameters")
+    a_v_comfort: float | None = _optional(unit="m/s^2", doc="ISO 2631-1 seat-pad a_v")
+    bs6841_vdv: float | None = _optional(unit="m/s^1.75", doc="BS 6841 seat-pad VDV")
+    plots: tuple[str, ...] | None = _optional(doc="the figures' file names")
+    extra: dict[str, Any] | None = value(default=None, doc="the keys not yet typed")
+    figures: Any = _transient("(MeasuredRecord, measured.Evaluation) for the figures")  # noqa: RUF009
+    warning_lines: tuple[str, ...] = _transient("plausibility warnings, one line each")
+
+    def plot(self, folder: str | os.PathLike) -> list[Path]:
+        """``signals.png``, ``spectra.png``, ``running_rms.png`` into `folder`."""
+        if not self.plots:
+            return []
+        if self.figures is None:
+            raise ParameterError("these metrics were read from a file: no arrays to plot")
+        record, ev = self.figures
+        return [Path(p) for p in metrics_plots.write_metrics_plots(record, ev, folder)]
+
+    def summary(self) -> str:
+        """The console text."""
+        return "\n".join(record_evaluation.metrics_summary_lines(self.to_dict()))
+
+
+_METRICS_PLOTS = ("signals.png", "spectra.png", "running_rms.png")
+_LOCATION_KEYS = (
+    "seat_back",
+    "feet",
+    "seat",
+    "overall_a_v_comfort",
+    "overall_comfort_reaction",
+    "point_a_v_comfort",
+)
+
+
+def measure(
+    path: str | os.PathLike,
+    *,
+    exposure_hours: float = 8.0,
+    method: str = "fft",
+    f_max: float | None = None,
+    spinal_history: Mapping | None = None,
+    strict: bool = False,
+    plots: bool = True,
+) -> MetricsResult:
+    """``ridecomfort metrics``: every comfort metric of the CSV record at `path`.
+
+    Parameters
+    ----------
+    path : path
+        CSV with ``t`` [s] and any of ``ax ay az`` [m/s²], ``rx ry rz`` [rad/s²]; with
+        ``back_*``, ``feet_*`` or ``floor_*`` columns the other locations and SEAT % too.
+    exposure_hours, method, f_max, spinal_history
+        As :class:`EvaluateConfig`.
+    strict : bool
+        A plausibility warning raises :class:`ParameterError`.
+    plots : bool
+        List (and draw) the figures.
+
+    Returns
+    -------
+    MetricsResult
+    """
+    record_evaluation.check_csv_file(path)
+    kw = dict(
+        exposure_duration=exposure_hours * 3600.0,
+        method=method,
+        f_max=f_max,
+        spinal_history=spinal_history,
+    )
+    if not record_evaluation.has_location_columns(path):
+        record = measured.read_measured_csv(path)  # checks the rate and the time unit
+        ev = measured.evaluate(record.t, record.channels, **kw)
+        metrics = ev.metrics
+    else:
+        rec = records.read_record(os.fspath(path), fmt="csv")
+        lev = locations.evaluate_locations(rec.t, rec.channels, **kw)
+        metrics = dict(lev.metrics.get("seat_pad", {}))
+        metrics.update({k: lev.metrics[k] for k in _LOCATION_KEYS if k in lev.metrics})
+        metrics["record"] = lev.metrics["record"]
+        seat_cols = {c: v for c, v in rec.channels.items() if c in measured.COLUMN_AXIS}
+        record = measured.MeasuredRecord(t=rec.t, fs=rec.fs, channels=seat_cols, source=rec.source)
+        ev = measured.Evaluation(
+            metrics=metrics,
+            weighted={c: lev.weighted[c] for c in seat_cols},
+            running_rms={c: lev.running_rms[c] for c in seat_cols},
+        )
+    warnings = plausibility.check_record(record.channels)
+    plausibility.raise_if_strict(warnings, strict, "the record", ParameterError)
+    m = clean_json(metrics)
+    m["record"]["source"] = os.path.abspath(path)
+    produced_by = {
+        "command": "ridecomfort metrics",
+        "ridecomfort_mj": __version__,
+        "numpy": numpy.__version__,
+        "scipy": scipy.__version__,
+        "parameters": {
+            "exposure_hours": exposure_hours,
+            "method": method,
+            "f_max_hz": f_max,
+            "iso2631_5_history": dict(spinal_history) if spinal_history else None,
+        },
+    }
+    typed = ("record", "a_v_comfort", "bs6841_vdv")
+    return MetricsResult(
+        record=m["record"],
+        plausibility_warnings=[w.to_json() for w in warnings],
+        produced_by=clean_json(produced_by),
+        a_v_comfort=m.get("a_v_comfort"),
+        bs6841_vdv=m.get("bs6841_vdv"),
+        plots=_METRICS_PLOTS if (plots and record.channels) else None,
+        extra={k: v for k, v in m.items() if k not in typed},
+        figures=(record, ev),
+        warning_lines=tuple(plausibility.lines(warnings)),
+    )
+
+
+__all__ = [
+    "EvaluateConfig",
+    "EvaluationResult",
+    "EvaluationTableResult",
+    "MetricsResult",
+    "evaluate",
+    "evaluate_one",
+    "measure",
+    "read_records",
+]
