@@ -44,7 +44,8 @@ Examples
 >>> t = np.arange(2000) / 100.0
 >>> x = np.sin(2 * np.pi * 5 * t) + 0.1 * np.cos(2 * np.pi * 13 * t)
 >>> f, h, coh = transmissibility(t, x, 2.0 * x)
->>> float(f[1]), round(float(h[f == 5.0][0]), 6), round(float(coh[f == 5.0][0]), 6)
+>>> k = int(np.argmin(np.abs(f - 5.0)))  # the 5 Hz bin
+>>> round(float(f[1]), 9), round(float(h[k]), 6), round(float(coh[k]), 6)
 (0.5, 2.0, 1.0)
 """
 
