@@ -1,19 +1,11 @@
-"""``ridecomfort evaluate REC --out DIR``: a measured record in, every rating out.
+"""``ridecomfort evaluate REC [REC ...] --out DIR``: measured records in, every rating out.
 
-``ridecomfort evaluate REC.csv|.mat|.tdms|.mf4 [REC ...] [--map t=Time,az=SeatPad_Z,...|
-MAP.toml] [--units az=g,...] [--fs HZ] [--window T0:T1] [--strict] [--drive] --out DIR``
-reads each record (:func:`ridecomfort_mj.io.records.read_record`; a TDMS or MDF channel's
-own unit is used unless ``--units`` names one), checks it is plausible
-(:func:`ridecomfort_mj.plausibility.check_record`: a warning, or with ``--strict`` exit 2),
-rates every ISO 2631-1 location it has, A(8), ISO 2631-5, SEAT % and the seat/floor
-transmissibility (:func:`ridecomfort_mj.metrics.record_evaluation.evaluate_record`); with
-``--drive`` it also drives the passenger with the floor (seat-track) accelerations
-(:mod:`ridecomfort_mj.passenger.measured_input`) and reports ARC and the disc deflections.
-
-One record: ``DIR/evaluation.json`` (everything, with the record's channel map, units and
-the software versions), ``DIR/report.html``, PNG figures (unless ``--no-plots``). Several
-records: the same in ``DIR/<record name>/`` for each, and one table of all of them,
-``DIR/table.csv`` and ``DIR/table.html``. Prints a one-screen summary per record.
+Parses the options into an :class:`~ridecomfort_mj.studies.evaluation.EvaluateConfig`,
+makes the one library call :func:`ridecomfort_mj.studies.evaluation.evaluate` (read, check
+plausibility, rate every location, optionally drive the passenger) and hands its result to
+:func:`ridecomfort_mj.output.write`. One record: ``DIR/evaluation.json``,
+``DIR/report.html`` and the figures; several: the same in ``DIR/<record name>/`` and the
+table ``DIR/table.json``, ``table.csv``, ``table.html``.
 """
 
 from __future__ import annotations

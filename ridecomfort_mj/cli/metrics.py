@@ -1,12 +1,10 @@
-"""``ridecomfort metrics FILE.csv --out DIR``: comfort metrics of a measured record.
+"""``ridecomfort metrics FILE.csv --out DIR``: comfort metrics of a measured CSV record.
 
-Writes ``DIR/metrics.json`` (atomically: temporary file, then ``os.replace``) with every
-seat-pad metric of :func:`ridecomfort_mj.metrics.measured.compute_metrics` at its top
-level, the seat-back and feet locations (``seat_back``, ``feet``: columns ``back_ax``...,
-``feet_ax``...), SEAT % (``seat``: with ``floor_ax``... columns) and the overall
-vibration total value when the file has them, the parameters and package versions that
-produced it, and PNG plots (signals, spectra, running r.m.s.). Prints a short summary.
-For other file types, column names and units use ``ridecomfort evaluate``.
+One library call, :func:`ridecomfort_mj.studies.evaluation.measure` (every seat-pad metric,
+the seat back, feet and SEAT % when the file has their columns), written by
+:func:`ridecomfort_mj.output.write`: ``DIR/metrics.json`` and the figures (signals,
+spectra, running r.m.s.). For other file types, column names and units use
+``ridecomfort evaluate``.
 """
 
 from __future__ import annotations
