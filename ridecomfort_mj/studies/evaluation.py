@@ -100,7 +100,7 @@ class _FileResult(Result):
             return NotImplemented
         return self.to_dict() == other.to_dict()
 
-    __hash__ = None  # type: ignore[assignment]
+    __hash__ = None
 
 
 # ---------------------------------------------------------------------------------------
@@ -262,7 +262,7 @@ class EvaluationTableResult(Result):
             return NotImplemented
         return self.to_dict() == other.to_dict()
 
-    __hash__ = None  # type: ignore[assignment]
+    __hash__ = None
 
     def write_files(self, folder: str | os.PathLike) -> list[Path]:
         """Each record's folder (its JSON and report), ``table.csv`` and ``table.html``."""
@@ -485,7 +485,7 @@ def measure(
     MetricsResult
     """
     record_evaluation.check_csv_file(path)
-    kw = dict(
+    kw: dict[str, Any] = dict(
         exposure_duration=exposure_hours * 3600.0,
         method=method,
         f_max=f_max,
