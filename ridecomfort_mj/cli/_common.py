@@ -120,9 +120,9 @@ def add_tls_arguments(p) -> None:
 
 def apply_tls(args) -> None:
     """Put the ``--tls-*`` / ``--dask-config`` settings into the Dask config (StudyInputError)."""
-    from ridecomfort_mj.studies import runner
+    from ridecomfort_mj.studies import distributed
 
-    runner.configure_tls(
+    distributed.configure_tls(
         tls_ca=args.tls_ca,
         tls_cert=args.tls_cert,
         tls_key=args.tls_key,

@@ -15,22 +15,23 @@ Backends
   ``forkserver`` start method (``spawn`` where forkserver does not exist), ``workers``
   processes (default all cores). MuJoCo callbacks (the car's tyre forces) are
   process-global, so runs never share a process concurrently (no threads).
-* ``"dask"``: a Dask distributed cluster, ``scheduler="tcp://HOST:PORT"`` for an existing
-  one or ``workers=N`` for a :class:`distributed.LocalCluster` on loopback (N processes,
-  one thread each), closed at the end. Each task holds a per-process lock while it runs,
-  so a worker started with several threads still runs one MuJoCo run at a time (start
-  remote workers with ``--nthreads 1`` to use their cores as processes instead). Before
-  submitting, every worker's :func:`code_version` must equal this process's, otherwise
+* ``"dask"``: a Dask distributed cluster (:mod:`ridecomfort_mj.studies.distributed`),
+  ``scheduler="tcp://HOST:PORT"`` for an existing one or ``workers=N`` for a
+  :class:`distributed.LocalCluster` on loopback (N processes, one thread each), closed at
+  the end. Each task holds a per-process lock while it runs, so a worker started with
+  several threads still runs one MuJoCo run at a time (start remote workers with
+  ``--nthreads 1`` to use their cores as processes instead). Before submitting, every
+  worker's :func:`code_version` must equal this process's, otherwise
   :class:`StudyInputError` (results are keyed by the caller's code version).
 * ``"serial"``: in this process, one run after the other.
 
 Distributed trust (docs/studies.md): a Dask scheduler can run code in every client and
-worker (results come back pickled), so only connect to a scheduler you trust, over TLS.
-``security`` (default :func:`config_security`, from the Dask config that
-:func:`configure_tls` fills from ``--tls-ca/--tls-cert/--tls-key`` or a Dask config file)
-is handed to the client and to a local cluster; a plaintext ``tcp://`` scheduler on
-a non-loopback address raises :class:`InsecureSchedulerWarning`; TLS credentials with a
-``tcp://`` address are refused. The local cluster listens on 127.0.0.1 only.
+worker, so only connect to one you trust, over TLS; ``security`` (default
+:func:`~ridecomfort_mj.studies.distributed.config_security`) is handed to the client and
+a local cluster. The TLS settings, the scheduler checks and the Dask run itself live in
+:mod:`ridecomfort_mj.studies.distributed`; their names (:func:`configure_tls`,
+:func:`tls_config`, :func:`check_scheduler_security`, :class:`InsecureSchedulerWarning`
+...) are importable from here too.
 
 No orphans: pool workers exit when the study's process dies, even by SIGKILL
 (:func:`_die_with`).
@@ -76,7 +77,6 @@ import concurrent.futures as cf
 import contextlib
 import functools
 import hashlib
-import ipaddress
 import json
 import math
 import multiprocessing
@@ -86,7 +86,6 @@ import signal
 import threading
 import time
 import traceback
-import warnings
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -100,19 +99,29 @@ from ridecomfort_mj.errors import (
     StudyInputError,
     signals_deferred,
 )
-from ridecomfort_mj.io import atomic_write_json, inputs, json_default, resultdir, versions
+from ridecomfort_mj.io import atomic_write_json, json_default, resultdir, versions
 from ridecomfort_mj.progress import ProgressCallback
 from ridecomfort_mj.progress import check as check_progress
 from ridecomfort_mj.simcheck import check_warnings  # noqa: F401  (re-exported: runner.check_warnings)
+from ridecomfort_mj.studies.distributed import (  # noqa: F401  (re-exported from runner)
+    LOOPBACK_NAMES,
+    SCHEDULER_TIMEOUT,
+    InsecureSchedulerWarning,
+    check_pem,
+    check_scheduler_security,
+    config_security,
+    configure_tls,
+    is_loopback,
+    probe_scheduler,
+    run_dask,
+    scheduler_host,
+    tls_config,
+)
 
 BACKENDS = ("processes", "dask", "serial")
 
 #: How often a worker's watchdog looks for its parent where pidfd is missing [s] (assumed).
 PARENT_POLL_INTERVAL = 0.5
-
-
-class InsecureSchedulerWarning(UserWarning):
-    """A Dask scheduler is reached in plaintext over a non-loopback address."""
 
 
 RUN_FORMAT = "ridecomfort_mj.study_run"
@@ -523,259 +532,6 @@ def default_workers() -> int:
         return os.cpu_count() or 1
 
 
-LOOPBACK_NAMES = frozenset(("localhost", "ip6-localhost", "ip6-loopback"))
-
-
-def scheduler_host(address: str) -> str:
-    """The host part of ``tcp://HOST:PORT`` / ``tls://[::1]:PORT``."""
-    rest = address.split("://", 1)[-1]
-    if rest.startswith("["):
-        return rest[1 : rest.index("]")] if "]" in rest else rest[1:]
-    return rest.rsplit(":", 1)[0] if ":" in rest else rest
-
-
-def is_loopback(host: str) -> bool:
-    """True for 127.0.0.0/8, ::1 and the loopback names."""
-    if host.lower() in LOOPBACK_NAMES:
-        return True
-    try:
-        return ipaddress.ip_address(host).is_loopback
-    except ValueError:
-        return False
-
-
-def tls_config(
-    tls_ca: str | os.PathLike | None = None,
-    tls_cert: str | os.PathLike | None = None,
-    tls_key: str | os.PathLike | None = None,
-    config_file: str | os.PathLike | None = None,
-) -> dict:
-    """The Dask config (nested dict) for TLS from three PEM files or a Dask config file.
-
-    Parameters
-    ----------
-    tls_ca, tls_cert, tls_key : path, optional
-        CA certificate, this side's certificate and its private key (PEM). All three
-        together: a TLS client checks the scheduler (CA) and is checked by it (its
-        certificate). The same certificate serves a local cluster's scheduler and workers.
-    config_file : path, optional
-        A Dask YAML config file (``distributed.comm.tls.*``,
-        ``distributed.comm.require-encryption``), used instead of the three files.
-
-    Returns
-    -------
-    dict
-        Empty when nothing is given.
-
-    Raises
-    ------
-    StudyInputError
-        Some but not all of the three files, a missing file, both ways at once, or a
-        config file that is not a YAML mapping.
-    """
-    files = {"--tls-ca": tls_ca, "--tls-cert": tls_cert, "--tls-key": tls_key}
-    given = {k: v for k, v in files.items() if v is not None}
-    if given and config_file is not None:
-        raise StudyInputError(
-            "give either --tls-ca/--tls-cert/--tls-key or --dask-config, not both"
-        )
-    if given and len(given) != 3:
-        missing = ", ".join(k for k in files if k not in given)
-        raise StudyInputError(
-            f"TLS needs --tls-ca, --tls-cert and --tls-key together; missing {missing}"
-        )
-    for k, v in [*given.items(), *([("--dask-config", config_file)] if config_file else [])]:
-        try:
-            inputs.regular_file(v, k, inputs.MAX_SMALL_FILE_BYTES)
-        except ParameterError as exc:
-            raise StudyInputError(str(exc)) from None
-    if given:
-        ca, cert, key = (str(Path(v).resolve()) for v in given.values())  # all three, in order
-        check_pem(ca, cert, key)
-        pair = {"cert": cert, "key": key}
-        return {
-            "distributed": {
-                "comm": {
-                    "require-encryption": True,
-                    "default-scheme": "tls",
-                    "tls": {
-                        "ca-file": ca,
-                        "client": dict(pair),
-                        "scheduler": dict(pair),
-                        "worker": dict(pair),
-                    },
-                }
-            }
-        }
-    if config_file is not None:
-        import yaml
-
-        try:
-            text = inputs.read_text(config_file, "--dask-config", inputs.MAX_SMALL_FILE_BYTES)
-            loaded = yaml.safe_load(text) or {}
-        except yaml.YAMLError as exc:
-            raise StudyInputError(
-                f"--dask-config {config_file}: not a readable YAML file ({exc})"
-            ) from None
-        if not isinstance(loaded, dict):
-            raise StudyInputError(f"--dask-config {config_file}: expected a YAML mapping")
-        return loaded
-    return {}
-
-
-def check_pem(ca: str, cert: str, key: str) -> None:
-    """Load the three TLS files as Python's ssl module will (StudyInputError naming the file).
-
-    A file that is not PEM (or a key that does not match its certificate) fails here,
-    before any run, and not as an ``SSLError`` in the middle of connecting.
-    """
-    import ssl
-
-    ctx = ssl.SSLContext(ssl.PROTOCOL_TLS_CLIENT)
-    try:
-        ctx.load_verify_locations(cafile=ca)
-    except (ssl.SSLError, OSError, ValueError) as exc:
-        raise StudyInputError(
-            f"--tls-ca {ca}: not a PEM CA certificate ({' '.join(str(exc).split())})"
-        ) from None
-    try:
-        ctx.load_cert_chain(cert, key)
-    except (ssl.SSLError, OSError, ValueError) as exc:
-        raise StudyInputError(
-            f"--tls-cert {cert} / --tls-key {key}: not a PEM certificate and its private key "
-            f"({' '.join(str(exc).split())})"
-        ) from None
-
-
-def configure_tls(**kwargs) -> bool:
-    """Apply :func:`tls_config` (same keywords) to the process's Dask config; True if TLS is
-    now required. Every later Dask client and local cluster of :func:`run_study` uses it."""
-    import dask.config
-
-    cfg = tls_config(**kwargs)
-    if cfg:
-        dask.config.update(dask.config.config, cfg, priority="new")
-    return bool(dask.config.get("distributed.comm.require-encryption", False))
-
-
-def config_security():
-    """``distributed.security.Security`` from the Dask config if it asks for TLS, else None."""
-    import dask.config
-
-    if not (
-        dask.config.get("distributed.comm.require-encryption", False)
-        or dask.config.get("distributed.comm.tls.ca-file", None)
-    ):
-        return None
-    from distributed.security import Security
-
-    return Security()
-
-
-def check_scheduler_security(scheduler: str | None, security) -> None:
-    """Refuse TLS credentials with a plaintext address, a ``tls://`` address without them;
-    warn on plaintext off loopback."""
-    if scheduler is None:
-        return
-    tls = security is not None and getattr(security, "require_encryption", False)
-    if scheduler.startswith("tls://") and not tls:
-        raise StudyInputError(
-            f"the scheduler address {scheduler!r} is TLS but no certificates were given; "
-            f"pass --tls-ca, --tls-cert and --tls-key (or --dask-config with "
-            f"distributed.comm.tls settings)"
-        )
-    if scheduler.startswith("tcp://"):
-        if tls:
-            raise StudyInputError(
-                f"TLS credentials were given but the scheduler address "
-                f"{scheduler!r} is plaintext; use tls://HOST:PORT"
-            )
-        host = scheduler_host(scheduler)
-        if not is_loopback(host):
-            warnings.warn(
-                f"INSECURE: scheduler {scheduler} is reached in plaintext over the network; "
-                f"a scheduler (or anyone on the path) can run code in this process, since Dask "
-                f"unpickles what comes back. Use tls:// with --tls-ca/--tls-cert/--tls-key "
-                f"(docs/studies.md)",
-                InsecureSchedulerWarning,
-                stacklevel=3,
-            )
-
-
-#: Longest wait for a Dask scheduler to connect and answer [s]. assumed: a scheduler
-#: answers its identity call within milliseconds on a LAN and within a second over a TLS
-#: handshake on a slow link; a peer that has not answered in 5 s is not a Dask scheduler
-#: (an HTTP server, a port that accepts and stays silent) or not reachable.
-SCHEDULER_TIMEOUT = 5.0
-
-
-def probe_scheduler(address: str, security=None, timeout: float | None = None) -> dict:
-    """Connect to the Dask scheduler at `address` and ask its identity, within `timeout`.
-
-    Distributed's own connect bounds the TCP connect but not the handshake that follows,
-    so a peer that accepts and stays silent holds the client forever, and one that sends
-    something else (an HTTP reply) is read as a frame length (an allocation of exabytes).
-    This runs the same handshake and one ``identity`` call under one deadline.
-
-    Returns
-    -------
-    dict
-        The scheduler's identity (``type``, ``id``, ``address``, ``workers`` ...).
-
-    Raises
-    ------
-    StudyInputError
-        No answer within `timeout` [s] (default :data:`SCHEDULER_TIMEOUT`), the connection
-        is refused, or the peer does not speak the Dask protocol (or is not a scheduler).
-    """
-    import asyncio
-
-    from distributed.comm import connect
-    from distributed.core import send_recv
-
-    timeout = SCHEDULER_TIMEOUT if timeout is None else float(timeout)
-    args = security.get_connection_args("client") if security is not None else {}
-
-    async def identity():
-        comm = await connect(address, timeout=timeout, **args)
-        try:
-            return await send_recv(comm, op="identity")
-        finally:
-            comm.abort()
-
-    box: dict = {}
-
-    def target():  # a thread of its own, so it works whether or not a loop is running
-        try:
-            box["value"] = asyncio.run(asyncio.wait_for(identity(), timeout))
-        except BaseException as exc:  # handed to the caller below
-            box["error"] = exc
-
-    th = threading.Thread(target=target, name="ridecomfort-probe-scheduler", daemon=True)
-    th.start()
-    th.join(timeout + 5.0)  # wait_for ends it; the margin only guards a stuck loop
-    exc = box.get("error")
-    if th.is_alive() or isinstance(exc, (TimeoutError, asyncio.TimeoutError)):
-        raise StudyInputError(
-            f"--scheduler {address}: no Dask scheduler answered within {timeout:g} s (is "
-            f"the address right, and is it a Dask scheduler, not another service?)"
-        )
-    if exc is not None:
-        why = f"{type(exc).__name__}: {exc}"
-        if isinstance(exc, MemoryError):
-            why = "its reply is not a Dask message"
-        raise StudyInputError(
-            f"--scheduler {address}: not reachable as a Dask scheduler ({' '.join(why.split())})"
-        )
-    info = box.get("value")
-    if not isinstance(info, dict) or info.get("type") != "Scheduler":
-        raise StudyInputError(
-            f"--scheduler {address}: the peer answered but is not a Dask scheduler "
-            f"(identity {str(info)[:80]!r})"
-        )
-    return info
-
-
 def validate_backend(
     backend: str, workers: int | None, scheduler: str | None
 ) -> tuple[str, int | None]:
@@ -852,6 +608,44 @@ def run_study(
         TLS for the Dask backend, for the client and a local cluster (default
         :func:`config_security`: from the Dask config, see :func:`configure_tls`).
     """
+    _check_study(name, n_runs, seed)
+    backend, workers = validate_backend(backend, workers, scheduler)
+    progress = check_progress(progress)
+    if backend == "dask" and security is None:
+        security = config_security()
+    check_scheduler_security(scheduler, security)
+    t_start = time.perf_counter()
+    runs = _Runs(name, _json_ready(params), seed, n_runs, Path(out), code, progress)
+    corrupted = runs.reuse(retry_failed)
+    todo = runs.missing()
+    if max_new_runs is not None:
+        todo = todo[: max(0, int(max_new_runs))]
+    n_workers = 0
+    if todo:  # one computing study per folder (OutputBusyError); then the litter of killed writes
+        with resultdir.locked(Path(out).resolve()):
+            for p in runs.dir.glob(".*.tmp"):
+                p.unlink(missing_ok=True)
+            runs.report_start()
+            n_workers = _compute(runs, fn, todo, backend, workers, scheduler, security, code)
+    else:
+        runs.report_start()
+    return StudyResult(
+        name=name,
+        params=runs.params,
+        seed=int(seed),
+        n_runs=int(n_runs),
+        runs=tuple(runs.done[i] for i in sorted(runs.done)),
+        code_version=runs.code,
+        backend=backend,
+        workers=n_workers,
+        wall_s=time.perf_counter() - t_start,
+        corrupted=tuple(corrupted),
+        versions=versions(),
+    )
+
+
+def _check_study(name, n_runs, seed) -> None:
+    """StudyInputError for a study name that is not a word, or a bad run count or seed."""
     if (
         not isinstance(name, str)
         or not name
@@ -864,204 +658,139 @@ def run_study(
         raise StudyInputError(f"number of runs must be an integer >= 1, got {n_runs!r}")
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
         raise StudyInputError(f"seed must be an integer >= 0, got {seed!r}")
-    backend, workers = validate_backend(backend, workers, scheduler)
-    progress = check_progress(progress)
-    if backend == "dask" and security is None:
-        security = config_security()
-    check_scheduler_security(scheduler, security)
+
+
+def _json_ready(params: Mapping) -> dict:
+    """The parameters as they read back from JSON (StudyInputError if they are not JSON)."""
     try:
-        params = json.loads(canonical_json(dict(params)))
+        return json.loads(canonical_json(dict(params)))
     except TypeError as exc:
         raise StudyInputError(f"study parameters must be JSON-ready: {exc}") from None
-    code_given = code
-    code = code_version() if code is None else str(code)
-    runs_dir = Path(out) / RUNS_DIR
-    runs_dir.mkdir(parents=True, exist_ok=True)
-    t_start = time.perf_counter()
 
-    seeds = [run_seed(seed, i) for i in range(n_runs)]
-    keys = [run_key(name, params, i, seeds[i], code) for i in range(n_runs)]
-    done: dict[int, RunResult] = {}
-    corrupted: list[str] = []
-    for i in range(n_runs):
-        path = runs_dir / f"{keys[i]}.json"
-        if not path.exists():
-            continue
-        try:
-            rec = read_run_file(path, study=name, params=params, index=i, seed=seeds[i], code=code)
-        except ValueError as exc:
-            corrupted.append(str(exc))
-            continue
-        if rec["status"] == "failed" and retry_failed:
-            continue
-        done[i] = RunResult(
-            i,
-            seeds[i],
-            keys[i],
-            rec["status"] == "ok",
-            rec["result"],
-            rec["error"],
-            float(rec["wall_s"]),
-            True,
-        )
-    todo = [i for i in range(n_runs) if i not in done]
-    if max_new_runs is not None:
-        todo = todo[: max(0, int(max_new_runs))]
-    lock = contextlib.ExitStack()
-    if todo:  # one computing study per folder (OutputBusyError); then the litter of killed writes
-        lock.enter_context(resultdir.locked(Path(out).resolve()))
-        for p in runs_dir.glob(".*.tmp"):
-            p.unlink(missing_ok=True)
 
-    if progress is not None:
-        progress(len(done), n_runs, f"{len(done)} runs reused" if done else "start")
+class _Runs:
+    """The runs of one call of :func:`run_study`: their seeds, keys and files, those done."""
 
-    def finish(index, status, value, error, wall):
-        rec = _record(
-            name, params, index, seeds[index], code, keys[index], status, value, error, wall
-        )
-        atomic_write_json(runs_dir / f"{keys[index]}.json", rec)
-        rr = RunResult(index, seeds[index], keys[index], status == "ok", value, error, wall, False)
-        done[index] = rr
-        if progress is not None:
-            progress(
-                len(done), n_runs, f"run {index} ok" if rr.ok else f"run {index} failed: {error}"
-            )
+    def __init__(self, name, params, seed, n_runs, out: Path, code, progress):
+        self.name, self.params, self.n_runs, self.progress = name, params, int(n_runs), progress
+        self.code = code_version() if code is None else str(code)
+        self.dir = out / RUNS_DIR
+        self.dir.mkdir(parents=True, exist_ok=True)
+        self.seeds = [run_seed(seed, i) for i in range(self.n_runs)]
+        self.keys = [run_key(name, params, i, s, self.code) for i, s in enumerate(self.seeds)]
+        self.done: dict[int, RunResult] = {}
 
-    n_workers = 1
-    try:
-        if todo:
-            if backend == "serial":
-                for i in todo:
-                    finish(*_execute(fn, name, params, i, seeds[i]))
-            elif backend == "processes":
-                n_workers = min(workers or default_workers(), len(todo))
-                with cf.ProcessPoolExecutor(
-                    max_workers=n_workers,
-                    mp_context=_mp_context(_preload_of(fn)),
-                    initializer=_die_with,
-                    initargs=(os.getpid(),),
-                ) as ex:
-                    try:
-                        with signals_deferred():  # the first submit starts every worker
-                            futs = [
-                                ex.submit(_execute, fn, name, params, i, seeds[i]) for i in todo
-                            ]
-                    except BaseException:
-                        _stop_workers(ex)
-                        raise
-                    try:
-                        for f in cf.as_completed(futs):
-                            finish(*f.result())
-                    except BaseException:
-                        for f in futs:
-                            f.cancel()
-                        _stop_workers(ex)
-                        raise
-            else:
-                n_workers = _run_dask(
-                    fn,
-                    name,
-                    params,
-                    todo,
-                    seeds,
-                    finish,
-                    workers,
-                    scheduler,
-                    expect_code=code if code_given is None else None,
-                    security=security,
+    def path(self, index: int) -> Path:
+        return self.dir / f"{self.keys[index]}.json"
+
+    def reuse(self, retry_failed: bool) -> list[str]:
+        """Take every valid stored run (failed ones unless `retry_failed`); returns what
+        is wrong with each invalid file (those runs are computed again)."""
+        corrupted = []
+        for i in range(self.n_runs):
+            path = self.path(i)
+            if not path.exists():
+                continue
+            try:
+                rec = read_run_file(
+                    path,
+                    study=self.name,
+                    params=self.params,
+                    index=i,
+                    seed=self.seeds[i],
+                    code=self.code,
                 )
-    finally:
-        lock.close()
-    runs = tuple(done[i] for i in sorted(done))
-    return StudyResult(
-        name=name,
-        params=params,
-        seed=int(seed),
-        n_runs=int(n_runs),
-        runs=runs,
-        code_version=code,
-        backend=backend,
-        workers=n_workers if todo else 0,
-        wall_s=time.perf_counter() - t_start,
-        corrupted=tuple(corrupted),
-        versions=versions(),
+            except ValueError as exc:
+                corrupted.append(str(exc))
+                continue
+            if rec["status"] == "failed" and retry_failed:
+                continue
+            self.done[i] = RunResult(
+                i,
+                self.seeds[i],
+                self.keys[i],
+                rec["status"] == "ok",
+                rec["result"],
+                rec["error"],
+                float(rec["wall_s"]),
+                True,
+            )
+        return corrupted
+
+    def missing(self) -> list[int]:
+        return [i for i in range(self.n_runs) if i not in self.done]
+
+    def task(self, fn, index: int) -> tuple:
+        """The arguments of :func:`_execute` for run `index`."""
+        return (fn, self.name, self.params, index, self.seeds[index])
+
+    def report_start(self) -> None:
+        if self.progress is not None:
+            n = len(self.done)
+            self.progress(n, self.n_runs, f"{n} runs reused" if n else "start")
+
+    def finish(self, index, status, value, error, wall) -> None:
+        """Store a computed run (atomically, at once) and report it."""
+        seed, key = self.seeds[index], self.keys[index]
+        rec = _record(
+            self.name, self.params, index, seed, self.code, key, status, value, error, wall
+        )
+        atomic_write_json(self.path(index), rec)
+        rr = RunResult(index, seed, key, status == "ok", value, error, wall, False)
+        self.done[index] = rr
+        if self.progress is not None:
+            what = f"run {index} ok" if rr.ok else f"run {index} failed: {error}"
+            self.progress(len(self.done), self.n_runs, what)
+
+
+def _compute(runs: _Runs, fn, todo, backend, workers, scheduler, security, code_given) -> int:
+    """Compute the runs `todo` on `backend`; returns the number of workers used."""
+    if backend == "serial":
+        for i in todo:
+            runs.finish(*_execute(*runs.task(fn, i)))
+        return 1
+    if backend == "processes":
+        return _run_processes(runs, fn, todo, min(workers or default_workers(), len(todo)))
+    return run_dask(
+        _execute,
+        [(f"{runs.name}-run-{i}-{runs.seeds[i]}", runs.task(fn, i)) for i in todo],
+        runs.finish,
+        n_local=min(workers or default_workers(), len(todo)),
+        scheduler=scheduler,
+        security=security,
+        # an explicit `code` is the caller's business; otherwise the workers must match
+        code_check=(_worker_code_version, runs.code) if code_given is None else None,
     )
 
 
-def _worker_code_version() -> str:
-    return code_version()
-
-
-def _run_dask(
-    fn, name, params, todo, seeds, finish, workers, scheduler, expect_code=None, security=None
-) -> int:
-    try:
-        from distributed import Client, LocalCluster, as_completed
-    except ImportError:
-        raise StudyInputError(
-            "backend 'dask' needs the optional Dask extra: "
-            "pip install 'ridecomfort_mj[dask]' (or use backend "
-            "'processes' or 'serial')"
-        ) from None
-
-    cluster = None
-    tls = security is not None and security.require_encryption
-    if scheduler is None:
-        n = min(workers or default_workers(), len(todo))
-        cluster = LocalCluster(
-            n_workers=n,
-            threads_per_worker=1,
-            processes=True,
-            host="127.0.0.1",
-            dashboard_address=None,
-            protocol="tls://" if tls else "tcp://",
-            **({"security": security} if security is not None else {}),
-        )
-        client = Client(cluster, **({"security": security} if security is not None else {}))
-    else:
-        probe_scheduler(scheduler, security)
-        client = Client(
-            scheduler,
-            timeout=SCHEDULER_TIMEOUT,
-            **({"security": security} if security is not None else {}),
-        )
-    try:
-        nthreads = client.nthreads()
-        if not nthreads:
-            raise StudyInputError(f"the Dask cluster at {client.scheduler.address} has no workers")
-        if expect_code is not None:
-            theirs = client.run(_worker_code_version)
-            bad = {w: v for w, v in theirs.items() if v != expect_code}
-            if bad:
-                raise StudyInputError(
-                    f"Dask workers run other ridecomfort_mj code than this process "
-                    f"({expect_code}): {bad}; install the same version on every worker"
-                )
-        futs = [
-            client.submit(
-                _execute,
-                fn,
-                name,
-                params,
-                i,
-                seeds[i],
-                pure=False,
-                key=f"{name}-run-{i}-{seeds[i]}",
-            )
-            for i in todo
-        ]
+def _run_processes(runs: _Runs, fn, todo, n_workers: int) -> int:
+    """Compute the runs `todo` in a pool of `n_workers` processes (killed on any error)."""
+    with cf.ProcessPoolExecutor(
+        max_workers=n_workers,
+        mp_context=_mp_context(_preload_of(fn)),
+        initializer=_die_with,
+        initargs=(os.getpid(),),
+    ) as ex:
         try:
-            for f in as_completed(futs):
-                finish(*f.result())
+            with signals_deferred():  # the first submit starts every worker
+                futs = [ex.submit(_execute, *runs.task(fn, i)) for i in todo]
         except BaseException:
-            client.cancel(futs)
+            _stop_workers(ex)
             raise
-        return len(nthreads)
-    finally:
-        client.close()
-        if cluster is not None:
-            cluster.close()
+        try:
+            for f in cf.as_completed(futs):
+                runs.finish(*f.result())
+        except BaseException:
+            for f in futs:
+                f.cancel()
+            _stop_workers(ex)
+            raise
+    return n_workers
+
+
+def _worker_code_version() -> str:
+    """:func:`code_version` looked up where it runs (on a Dask worker)."""
+    return code_version()
 
 
 def summary_stats(samples: Sequence[float]) -> dict:
