@@ -32,9 +32,7 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     ("ridecomfort_mj.road", "ridecomfort_mj.linearize", "ridecomfort_mj.metrics"),
     ("ridecomfort_mj.passenger",),
     ("ridecomfort_mj.vehicle",),
-    # parameter files build the vehicle's and the passenger's dataclasses
-    ("ridecomfort_mj.io.params",),
-    ("ridecomfort_mj.scene", "ridecomfort_mj.plausibility"),
+    ("ridecomfort_mj.scene", "ridecomfort_mj.plausibility", "ridecomfort_mj.parameter_files"),
     ("ridecomfort_mj.control",),
     (
         "ridecomfort_mj.plotting",
@@ -46,6 +44,7 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     ("ridecomfort_mj.cli",),
     # thin re-exports of modules that moved (named in README/docs), above everything else
     (
+        "ridecomfort_mj.io.params",
         "ridecomfort_mj.parameters",
         "ridecomfort_mj.passenger_model",
         "ridecomfort_mj.plots",

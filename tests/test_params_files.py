@@ -8,10 +8,10 @@ import math
 
 import pytest
 
+from ridecomfort_mj import parameter_files as P
 from ridecomfort_mj import passenger, vehicle
 from ridecomfort_mj.cli.main import main
 from ridecomfort_mj.errors import ParameterError
-from ridecomfort_mj.io import params as P
 from ridecomfort_mj.provenance import provenance, provenance_table
 
 
@@ -239,8 +239,8 @@ def test_study_backrest_runs_on_the_vehicle_file_and_records_it(tmp_path):
 
 def test_template_and_kind_error_name_the_option_that_reads_the_file(tmp_path):
     """The seat template says --seat-params (the option), not --seat (the seat position)."""
+    from ridecomfort_mj import parameter_files as P
     from ridecomfort_mj.errors import ParameterError
-    from ridecomfort_mj.io import params as P
 
     assert "# Use it with --seat-params FILE." in P.template("seat")
     assert "# Use it with --vehicle FILE." in P.template("vehicle")
@@ -249,3 +249,12 @@ def test_template_and_kind_error_name_the_option_that_reads_the_file(tmp_path):
     f.write_text(P.template("seat"))
     with pytest.raises(ParameterError, match=r"use it with --seat-params FILE"):
         P.load_file(f, "vehicle")
+
+
+def test_old_module_path_re_exports_the_same_objects():
+    """``ridecomfort_mj.io.params`` (named in docs/parameters.md) is the moved module's names."""
+    from ridecomfort_mj.io import params as old
+
+    assert old.__all__ == P.__all__
+    for name in P.__all__:
+        assert getattr(old, name) is getattr(P, name)

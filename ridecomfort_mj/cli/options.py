@@ -20,7 +20,7 @@ from typing import Any
 
 from ridecomfort_mj.cli import _common
 from ridecomfort_mj.errors import ParameterError
-from ridecomfort_mj.io.params import load_passenger_file, load_seat_file
+from ridecomfort_mj.parameter_files import load_passenger_file, load_seat_file
 from ridecomfort_mj.passenger.model import DEFAULT_NECK_READING, NECK_READINGS
 from ridecomfort_mj.passenger.parameters import (
     DEFAULT_PRESET,

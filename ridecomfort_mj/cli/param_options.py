@@ -14,7 +14,7 @@ from pathlib import Path
 from typing import Any
 
 from ridecomfort_mj.io import atomic_write_bytes
-from ridecomfort_mj.io.params import as_record, load_seat_file, load_vehicle_file
+from ridecomfort_mj.parameter_files import as_record, load_seat_file, load_vehicle_file
 from ridecomfort_mj.passenger.parameters import Seat
 from ridecomfort_mj.vehicle.parameters import VehicleParameters
 

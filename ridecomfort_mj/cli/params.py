@@ -15,7 +15,7 @@ from pathlib import Path
 
 from ridecomfort_mj.cli import _common
 from ridecomfort_mj.io import atomic_write_bytes
-from ridecomfort_mj.io.params import KINDS, template
+from ridecomfort_mj.parameter_files import KINDS, template
 from ridecomfort_mj.provenance import provenance_table
 
 

@@ -43,8 +43,8 @@ from ridecomfort_mj import io, passenger, plausibility, scene, vehicle
 from ridecomfort_mj import road as road_mod
 from ridecomfort_mj.errors import StudyInputError
 from ridecomfort_mj.io import atomic_path, atomic_write_bytes, save_figure
-from ridecomfort_mj.io.params import apply_values, to_si
 from ridecomfort_mj.metrics import arc, measured
+from ridecomfort_mj.parameter_files import apply_values, to_si
 from ridecomfort_mj.passenger.parameters import DEG, PassengerParameters, Seat
 from ridecomfort_mj.studies import runner
 from ridecomfort_mj.vehicle.parameters import VehicleParameters

@@ -1,0 +1,271 @@
+"""Parameter files: TOML <-> VehicleParameters, Seat and PassengerParameters.
+
+One file per kind (:data:`KINDS`): ``vehicle`` (:class:`~ridecomfort_mj.vehicle.VehicleParameters`,
+Table 13), ``seat`` (:class:`~ridecomfort_mj.passenger.parameters.Seat`, Tables 5 and 9 and
+the backrest angle) and ``passenger`` (the choices of
+:class:`~ridecomfort_mj.passenger.parameters.PassengerParameters`: stiffness set, muscle
+rest length, gravity). :func:`template` writes a complete file, every field with its unit,
+default, allowed range and source (``ridecomfort params show KIND``); :func:`load_file`
+reads one back.
+
+File format
+-----------
+A flat TOML table, one key per field (a line left out keeps its default)::
+
+    kind = "vehicle"          # optional; when present it must match the file's use
+    total_mass = 1500.0       # a number: in the field's SI unit (the template names it)
+    wheelbase = "2700 mm"     # or a string "<number> <unit>" in one of the units allowed
+
+An unknown key, a value of the wrong type, a unit not allowed for the field or a value
+outside the field's range raises :class:`~ridecomfort_mj.errors.ParameterError` naming the
+file, the field, the value and what is allowed.
+
+This module sits above ``vehicle/`` and ``passenger/`` in the layer order (it builds their
+dataclasses), beside ``scene``; it was ``ridecomfort_mj.io.params``, which re-exports it
+for one release.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import difflib
+import math
+import os
+import re
+import tomllib
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+from ridecomfort_mj import __version__
+from ridecomfort_mj.errors import ParameterError
+from ridecomfort_mj.io import inputs
+from ridecomfort_mj.passenger.parameters import PassengerParameters, Seat
+from ridecomfort_mj.provenance import check_value, param_fields, provenance
+from ridecomfort_mj.vehicle.parameters import VehicleParameters
+
+KINDS: dict[str, type] = {
+    "vehicle": VehicleParameters,
+    "seat": Seat,
+    "passenger": PassengerParameters,
+}
+"""Parameter-file kinds and the dataclass each one fills."""
+
+_DEG = math.pi / 180.0
+
+#: For each SI unit a field may have, the units a file may write it in: factor to SI.
+UNITS: dict[str, dict[str, float]] = {
+    "kg": {"kg": 1.0, "g": 1e-3, "t": 1e3},
+    "m": {"m": 1.0, "cm": 1e-2, "mm": 1e-3},
+    "m/s^2": {"m/s^2": 1.0},
+    "kg m^2": {"kg m^2": 1.0, "kg cm^2": 1e-4},
+    "Hz": {"Hz": 1.0, "rad/s": 1.0 / (2.0 * math.pi)},
+    "N m/deg": {"N m/deg": 1.0, "N m/rad": _DEG, "kN m/deg": 1e3},
+    "N": {"N": 1.0, "kN": 1e3},
+    "N/rad": {"N/rad": 1.0, "kN/rad": 1e3, "N/deg": 1.0 / _DEG},
+    "N/m": {"N/m": 1.0, "kN/m": 1e3, "N/mm": 1e3},
+    "N s/m": {"N s/m": 1.0, "kN s/m": 1e3},
+    "rad": {"rad": 1.0, "deg": _DEG},
+    "-": {"-": 1.0, "%": 1e-2},
+}
+
+_QUANTITY = re.compile(r"^\s*([-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?)\s*(.*?)\s*$")
+
+
+def _norm(unit: str) -> str:
+    return re.sub(r"[\s·*]", "", unit)
+
+
+def _kind_class(kind: str) -> type:
+    if kind not in KINDS:
+        raise ParameterError(f"unknown parameter kind {kind!r}; allowed: {', '.join(KINDS)}")
+    return KINDS[kind]
+
+
+def _file_fields(kind: str) -> dict[str, dataclasses.Field]:
+    return {f.name: f for f in param_fields(_kind_class(kind))}
+
+
+def to_si(value: Any, field: dataclasses.Field, *, where: str = "") -> Any:
+    """`value` of a file (a number in SI, or ``"<number> <unit>"``) in the field's SI unit.
+
+    Raises ParameterError naming the field for a bad type or a unit not allowed."""
+    name = f"{where}{field.name}"
+    unit = field.metadata["unit"]
+    if field.metadata.get("choices"):
+        if not isinstance(value, str):
+            raise ParameterError(
+                f"{name} = {value!r}: must be one of {', '.join(field.metadata['choices'])}"
+            )
+        return value
+    if isinstance(value, bool):
+        raise ParameterError(f"{name} = {value!r}: must be a number in {unit}")
+    if isinstance(value, (int, float)):
+        return float(value)
+    if isinstance(value, str):
+        m = _QUANTITY.match(value)
+        if not m:
+            raise ParameterError(
+                f"{name} = {value!r}: must be a number in {unit} or a string "
+                f"'<number> <unit>' with unit one of {', '.join(UNITS[unit])}"
+            )
+        number, u = float(m.group(1)), m.group(2) or unit
+        factors = {_norm(k): v for k, v in UNITS[unit].items()}
+        if _norm(u) not in factors:
+            raise ParameterError(
+                f"{name} = {value!r}: unit {u!r} is not allowed for this field; "
+                f"allowed units: {', '.join(UNITS[unit])}"
+            )
+        return number * factors[_norm(u)]
+    raise ParameterError(f"{name} = {value!r}: must be a number in {unit}")
+
+
+def apply_values(base, values: Mapping[str, Any], *, where: str = ""):
+    """A copy of parameter dataclass `base` with `values` (file values, see :func:`to_si`).
+
+    Every key must be a field of `base`'s class; each value is converted to SI and checked
+    against the field's range. Raises ParameterError naming the field."""
+    fields = {f.name: f for f in param_fields(base)}
+    changes = {}
+    for key, raw in values.items():
+        if key not in fields:
+            near = difflib.get_close_matches(key, fields, n=1)
+            hint = f" (did you mean {near[0]!r}?)" if near else ""
+            raise ParameterError(
+                f"{where}unknown field {key!r}{hint}; allowed fields: {', '.join(fields)}"
+            )
+        v = to_si(raw, fields[key], where=where)
+        check_value(fields[key], v, where=where)
+        changes[key] = v
+    try:
+        return dataclasses.replace(base, **changes)
+    except ParameterError as exc:
+        raise ParameterError(f"{where}{exc}") from None
+
+
+def read_toml(path: str | os.PathLike) -> dict:
+    """The TOML table of `path`; ParameterError for a missing or malformed file."""
+    p = Path(path)
+    text = inputs.read_text(p, "parameter file", inputs.MAX_SMALL_FILE_BYTES, bom=False)
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ParameterError(f"{p}: not a valid TOML file ({exc})") from None
+
+
+def load_file(path: str | os.PathLike, kind: str, base=None):
+    """Read a ``kind`` parameter file into its dataclass (fields left out keep `base`'s values).
+
+    Parameters
+    ----------
+    path : path-like
+        A TOML file as written by :func:`template`.
+    kind : {"vehicle", "seat", "passenger"}
+    base : dataclass instance, optional
+        The values of fields the file leaves out (default: the class defaults).
+    """
+    cls = _kind_class(kind)
+    table = read_toml(path)
+    where = f"{path}: "
+    declared = table.pop("kind", kind)
+    if declared != kind:
+        raise ParameterError(
+            f"{where}kind = {declared!r}, but a {kind!r} file was expected "
+            f"(use it with {OPTION_OF_KIND.get(declared, '--' + declared)} FILE)"
+            if declared in KINDS
+            else f"{where}kind = {declared!r}: allowed are {', '.join(KINDS)}"
+        )
+    nested = [k for k, v in table.items() if isinstance(v, dict)]
+    if nested:
+        raise ParameterError(
+            f"{where}[{nested[0]}]: a {kind} file is one flat table of fields "
+            f"(no sections); allowed fields: {', '.join(_file_fields(kind))}"
+        )
+    return apply_values(base if base is not None else cls(), table, where=where)
+
+
+def load_vehicle_file(path: str | os.PathLike) -> VehicleParameters:
+    """A :class:`VehicleParameters` from a ``vehicle`` TOML file."""
+    return load_file(path, "vehicle")
+
+
+def load_seat_file(path: str | os.PathLike) -> Seat:
+    """A :class:`Seat` from a ``seat`` TOML file."""
+    return load_file(path, "seat")
+
+
+def load_passenger_file(path: str | os.PathLike, seat: Seat | None = None) -> PassengerParameters:
+    """A :class:`PassengerParameters` from a ``passenger`` TOML file, with `seat` (default
+    Seat())."""
+    base = PassengerParameters() if seat is None else PassengerParameters(seat=seat)
+    return load_file(path, "passenger", base)
+
+
+def _toml_value(v: Any) -> str:
+    if isinstance(v, str):
+        return '"' + v.replace("\\", "\\\\").replace('"', '\\"') + '"'
+    if isinstance(v, float):
+        return repr(v)
+    return str(v)
+
+
+#: The command-line option that reads a parameter file of each kind.
+OPTION_OF_KIND = {"vehicle": "--vehicle", "seat": "--seat-params", "passenger": "--passenger"}
+
+
+def template(kind: str, values=None) -> str:
+    """A complete ``kind`` TOML file: every field with its unit, default, range and source.
+
+    `values` (an instance of the kind's dataclass, default the defaults) gives the values
+    written; the comments always name the default. :func:`load_file` reads it back to an
+    equal object."""
+    cls = _kind_class(kind)
+    obj = cls() if values is None else values
+    lines = [
+        f"# ridecomfort_mj {kind} parameters ({cls.__name__}), SI units.",
+        f"# Written by `ridecomfort params show {kind}` (ridecomfort_mj {__version__}).",
+        '# A value is a number in the unit named above it, or a string "<number> <unit>" in',
+        '# one of the units listed (e.g. "1.5 t", "20 deg"). A line left out keeps its default.',
+        f"# Use it with {OPTION_OF_KIND[kind]} FILE.",
+        f'kind = "{kind}"',
+        "",
+    ]
+    for info in provenance(obj):
+        unit = info.unit
+        alt = [u for u in UNITS.get(unit, {}) if u != unit]
+        lines.append(f"# {info.source}")
+        if isinstance(info.default, str):
+            lines.append(f"# allowed: one of {info.allowed}; default {_toml_value(info.default)}")
+        else:
+            allowed = info.allowed
+            if unit == "rad":
+                lo, hi = (float(v) / _DEG for v in allowed[1:-1].split(","))
+                allowed += f" rad = {allowed[0]}{lo:g}, {hi:g}{allowed[-1]} deg"
+            lines.append(
+                f"# unit {unit}"
+                + (f" (or {', '.join(alt)})" if alt else "")
+                + f"; allowed {allowed}; default {_toml_value(info.default)}"
+            )
+        lines.append(f"{info.name} = {_toml_value(info.value)}")
+        lines.append("")
+    return "\n".join(lines)
+
+
+def as_record(obj) -> dict:
+    """``{field: {"value", "unit", "source"}}`` of a parameter dataclass (for result files)."""
+    return {i.name: {"value": i.value, "unit": i.unit, "source": i.source} for i in provenance(obj)}
+
+
+__all__ = [
+    "KINDS",
+    "UNITS",
+    "apply_values",
+    "as_record",
+    "load_file",
+    "load_passenger_file",
+    "load_seat_file",
+    "load_vehicle_file",
+    "read_toml",
+    "template",
+    "to_si",
+]
