@@ -502,10 +502,28 @@ def get_weighting(name: str | Weighting, variant: str = "iso") -> Weighting:
     variant : str
         ``"iso"`` (default), ``"bs6841"`` or ``"dissertation"``.
 
+    Returns
+    -------
+    Weighting
+        Its corner frequencies [Hz], quality factors [-], gain [-], band [Hz] and source.
+
     Raises
     ------
-    ValueError
+    ParameterError
         Unknown variant or name; the message lists the valid choices.
+
+    Examples
+    --------
+    ISO 2631-1:1997 Table A.2 gives Wk's band limits f1 = 0.4 Hz and f2 = 100 Hz:
+
+    >>> from ridecomfort_mj.metrics import weighting
+    >>> wk = weighting.get_weighting("Wk")
+    >>> wk.f1, wk.f2, wk.band
+    (0.4, 100.0, (0.5, 80.0))
+    >>> weighting.get_weighting("Wz")
+    Traceback (most recent call last):
+    ...
+    ridecomfort_mj.errors.ParameterError: unknown weighting 'Wz' in variant 'iso'; available: [...]
     """
     if isinstance(name, Weighting):
         return name
@@ -536,7 +554,20 @@ def frequency_response(weighting: str | Weighting, f, variant: str = "iso") -> n
     Returns
     -------
     ndarray of complex
-        W(j2πf) [-] (acceleration in, weighted acceleration out).
+        W(j2πf) [-] (acceleration in, weighted acceleration out), shape of `f`.
+
+    Examples
+    --------
+    ISO 2631-1:1997 Table 3 lists Wk as 0.482 at 1 Hz, 1.039 at 5 Hz and 0.768 at 16 Hz, and
+    Wd as 1.011 at 1 Hz and 0.253 at 8 Hz (factors x 1000 in the table, rounded to three
+    digits there):
+
+    >>> import numpy as np
+    >>> from ridecomfort_mj.metrics import weighting
+    >>> np.abs(weighting.frequency_response("Wk", [1.0, 5.0, 16.0])).round(3)
+    array([0.482, 1.039, 0.769])
+    >>> np.abs(weighting.frequency_response("Wd", [1.0, 8.0])).round(3)
+    array([1.011, 0.253])
     """
     w = get_weighting(weighting, variant)
     s = 2j * math.pi * np.asarray(f, dtype=float)
@@ -560,14 +591,33 @@ def digital_sos(weighting: str | Weighting, fs: float, variant: str = "iso") -> 
     Parameters
     ----------
     weighting : str or Weighting
+        Weighting or its name.
     fs : float
         Sampling rate [Hz].
     variant : str
+        Variant used when ``weighting`` is a name.
 
     Returns
     -------
     ndarray, shape (n_sections, 6)
         ``scipy.signal.sosfilt`` coefficients.
+
+    Raises
+    ------
+    ParameterError
+        A section's corner lies above the Nyquist frequency ``fs / 2``.
+
+    Examples
+    --------
+    Wk has four sections (high pass, low pass, a-v transition, upward step); at 1000 Hz the
+    digital filter meets Table 3's 0.482 at 1 Hz and 1.039 at 5 Hz:
+
+    >>> import numpy as np
+    >>> from ridecomfort_mj.metrics import weighting
+    >>> weighting.digital_sos("Wk", 1000.0).shape
+    (4, 6)
+    >>> np.abs(weighting.digital_response("Wk", [1.0, 5.0], 1000.0)).round(3)
+    array([0.482, 1.039])
     """
     w = get_weighting(weighting, variant)
     sos = []
@@ -586,7 +636,24 @@ def digital_sos(weighting: str | Weighting, fs: float, variant: str = "iso") -> 
 
 
 def digital_response(weighting: str | Weighting, f, fs: float, variant: str = "iso") -> np.ndarray:
-    """Complex response of :func:`digital_sos` at frequencies ``f`` [Hz] for rate ``fs`` [Hz]."""
+    """Complex response of :func:`digital_sos` at frequencies `f`.
+
+    Parameters
+    ----------
+    weighting : str or Weighting
+        Weighting or its name.
+    f : array_like
+        Frequencies [Hz], below ``fs / 2``.
+    fs : float
+        Sampling rate [Hz].
+    variant : str
+        Variant used when ``weighting`` is a name.
+
+    Returns
+    -------
+    ndarray of complex
+        H(e^{j 2π f / fs}) [-] of the bilinear cascade.
+    """
     sos = digital_sos(weighting, fs, variant)
     _, h = signal.sosfreqz(sos, worN=np.asarray(f, dtype=float), fs=fs)
     return h
@@ -600,18 +667,38 @@ def check_sampling_rate(
     f_max: float | None = None,
     variant: str = "iso",
 ) -> None:
-    """Raise ValueError if ``fs`` cannot represent the weighting's band.
+    """Raise ParameterError if `fs` cannot represent the weighting's band.
 
     Parameters
     ----------
     weighting : str or Weighting
+        Weighting or its name.
     fs : float
         Sampling rate [Hz].
     method : {"fft", "iir"}
+        The implementation that will be used (``"iir"`` needs fs >= 10 f2).
     f_max : float, optional
         Highest frequency that must be covered [Hz]; default the top of the weighting's
         nominal band (80 Hz for whole-body weightings, 0.5 Hz for Wf).
     variant : str
+        Variant used when ``weighting`` is a name.
+
+    Raises
+    ------
+    ParameterError
+        ``fs`` not positive and finite, ``fs <= 2 f_max``, ``"iir"`` below 10 f2, or an
+        unknown method; the message says what to do.
+
+    Examples
+    --------
+    Wk's band reaches 80 Hz, so a record at 100 Hz is refused unless the band is narrowed:
+
+    >>> from ridecomfort_mj.metrics import weighting
+    >>> weighting.check_sampling_rate("Wk", 100.0)
+    Traceback (most recent call last):
+    ...
+    ridecomfort_mj.errors.ParameterError: sampling rate 100 Hz is too low for Wk: ...fs > 160 Hz...
+    >>> weighting.check_sampling_rate("Wk", 100.0, f_max=40.0)
     """
     w = get_weighting(weighting, variant)
     if not (fs > 0 and math.isfinite(fs)):
@@ -667,6 +754,25 @@ def apply_weighting(
     -------
     ndarray, shape (n,)
         Weighted signal a_w(t), same unit as ``x``; the filter starts from rest at t = 0.
+
+    Raises
+    ------
+    ParameterError
+        A signal that is not 1-D, empty or not finite, or a rate the band does not fit
+        (:func:`check_sampling_rate`).
+
+    Examples
+    --------
+    A 5 Hz sine of amplitude 1 m/s² comes out scaled by |Wk(5 Hz)| = 1.039 (Table 3): its
+    r.m.s. after the start transient is 1.039 / √2 = 0.735 m/s².
+
+    >>> import numpy as np
+    >>> from ridecomfort_mj.metrics import weighting
+    >>> fs = 200.0
+    >>> t = np.arange(0.0, 10.0, 1.0 / fs)
+    >>> a_w = weighting.apply_weighting(np.sin(2 * np.pi * 5.0 * t), fs, "Wk")
+    >>> round(float(np.sqrt(np.mean(a_w[400:] ** 2))), 3)
+    0.735
     """
     w = get_weighting(weighting, variant)
     check_sampling_rate(w, fs, method=method, f_max=f_max)
@@ -698,6 +804,28 @@ def nyquist_taper(f, fs: float, f_top: float) -> np.ndarray:
     slowly decaying, two-sided (non-causal) equivalent impulse response, which would ring
     ahead of the record's end; the taper keeps it short. It only acts above the weighting's
     band (and above 0.8 fs/2).
+
+    Parameters
+    ----------
+    f : array_like
+        Frequencies [Hz], 0 to ``fs / 2``.
+    fs : float
+        Sampling rate [Hz].
+    f_top : float
+        Top of the band that must stay untouched [Hz].
+
+    Returns
+    -------
+    ndarray
+        Gain [-], shape of `f`: 1 up to f_t, 0 at fs/2.
+
+    Examples
+    --------
+    At fs = 200 Hz with an 80 Hz band the roll-off starts at 80 Hz and is half-way at 90 Hz:
+
+    >>> from ridecomfort_mj.metrics import weighting
+    >>> weighting.nyquist_taper([10.0, 90.0, 100.0], 200.0, 80.0).round(3)
+    array([1. , 0.5, 0. ])
     """
     f = np.asarray(f, dtype=float)
     nyq = fs / 2.0
