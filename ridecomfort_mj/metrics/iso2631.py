@@ -87,7 +87,35 @@ def _as_signal(a_w) -> np.ndarray:
 
 
 def weighted_rms(a_w) -> float:
-    """Weighted r.m.s. acceleration a_w = [1/T ∫ a_w² dt]^½ [m/s²] (ISO 2631-1 Eq. 1)."""
+    """Weighted r.m.s. acceleration a_w = [1/T ∫ a_w² dt]^½ (ISO 2631-1:1997 Eq. 1).
+
+    Parameters
+    ----------
+    a_w : array_like, shape (n,)
+        Frequency-weighted acceleration [m/s²] (rotational: [rad/s²]).
+
+    Returns
+    -------
+    float
+        a_w [m/s²].
+
+    Raises
+    ------
+    ParameterError
+        An empty, multi-dimensional or non-finite signal.
+
+    Examples
+    --------
+    A sine of amplitude 1 m/s² over whole periods has an r.m.s. of 1/√2:
+
+    >>> import numpy as np
+    >>> from ridecomfort_mj.metrics import iso2631
+    >>> fs = 100.0
+    >>> t = np.arange(0.0, 10.0, 1.0 / fs)
+    >>> a_w = np.sin(2 * np.pi * 2.5 * t)
+    >>> round(iso2631.weighted_rms(a_w), 4)
+    0.7071
+    """
     a = _as_signal(a_w)
     return float(np.sqrt(np.mean(a * a)))
 
@@ -115,6 +143,25 @@ def running_rms(a_w, fs: float, *, tau: float = TAU_MTVV, mode: str = "linear"):
         Times at the end of each window [s] (sample k ends at (k + 1)/fs).
     value : ndarray
         Running r.m.s. [m/s²].
+
+    Raises
+    ------
+    ParameterError
+        τ shorter than one sample, a record shorter than τ (linear), an unknown mode.
+
+    Examples
+    --------
+    Every 1 s window of the 2.5 Hz sine holds whole periods, so the running r.m.s. is 1/√2
+    throughout; the first window ends at t0 = τ = 1 s:
+
+    >>> import numpy as np
+    >>> from ridecomfort_mj.metrics import iso2631
+    >>> fs = 100.0
+    >>> t = np.arange(0.0, 10.0, 1.0 / fs)
+    >>> a_w = np.sin(2 * np.pi * 2.5 * t)
+    >>> t0, value = iso2631.running_rms(a_w, fs)
+    >>> float(t0[0]), round(float(value.min()), 4), round(float(value.max()), 4)
+    (1.0, 0.7071, 0.7071)
     """
     a = _as_signal(a_w)
     dt = 1.0 / fs
@@ -146,25 +193,123 @@ def running_rms(a_w, fs: float, *, tau: float = TAU_MTVV, mode: str = "linear"):
 
 
 def mtvv(a_w, fs: float, *, tau: float = TAU_MTVV, mode: str = "linear") -> float:
-    """Maximum transient vibration value MTVV = max a_w(t0) [m/s²] (ISO 2631-1 Eq. 4)."""
+    """Maximum transient vibration value MTVV = max a_w(t0) (ISO 2631-1:1997 Eq. 4).
+
+    Parameters
+    ----------
+    a_w : array_like, shape (n,)
+        Weighted acceleration [m/s²].
+    fs : float
+        Sampling rate [Hz].
+    tau, mode
+        As :func:`running_rms` (τ = 1 s, linear, by default).
+
+    Returns
+    -------
+    float
+        MTVV [m/s²].
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from ridecomfort_mj.metrics import iso2631
+    >>> fs = 100.0
+    >>> t = np.arange(0.0, 10.0, 1.0 / fs)
+    >>> a_w = np.sin(2 * np.pi * 2.5 * t)
+    >>> round(iso2631.mtvv(a_w, fs), 4)
+    0.7071
+    """
     return float(np.max(running_rms(a_w, fs, tau=tau, mode=mode)[1]))
 
 
 def vdv(a_w, fs: float) -> float:
-    """Vibration dose value VDV = [∫_0^T a_w⁴ dt]^¼ [m/s^1.75] (ISO 2631-1 Eq. 5)."""
+    """Vibration dose value VDV = [∫_0^T a_w⁴ dt]^¼ (ISO 2631-1:1997 Eq. 5).
+
+    Parameters
+    ----------
+    a_w : array_like, shape (n,)
+        Weighted acceleration [m/s²].
+    fs : float
+        Sampling rate [Hz].
+
+    Returns
+    -------
+    float
+        VDV [m/s^1.75].
+
+    Examples
+    --------
+    For a unit sine over whole periods ∫ sin⁴ dt = 3T/8, so 10 s give (3.75)^¼ = 1.3916:
+
+    >>> import numpy as np
+    >>> from ridecomfort_mj.metrics import iso2631
+    >>> fs = 100.0
+    >>> t = np.arange(0.0, 10.0, 1.0 / fs)
+    >>> a_w = np.sin(2 * np.pi * 2.5 * t)
+    >>> round(iso2631.vdv(a_w, fs), 4)
+    1.3916
+    """
     a = _as_signal(a_w)
     return float(np.sum(a**4) / fs) ** 0.25
 
 
 def crest_factor(a_w) -> float:
-    """Crest factor max|a_w| / a_w,rms [-] (ISO 2631-1 6.2.1); 0 for a zero signal."""
+    """Crest factor max|a_w| / a_w,rms (ISO 2631-1:1997 6.2.1).
+
+    Parameters
+    ----------
+    a_w : array_like, shape (n,)
+        Weighted acceleration [m/s²].
+
+    Returns
+    -------
+    float
+        Crest factor [-]; 0 for a zero signal.
+
+    Examples
+    --------
+    A sine's crest factor is √2 (its samples hit the peak here):
+
+    >>> import numpy as np
+    >>> from ridecomfort_mj.metrics import iso2631
+    >>> fs = 100.0
+    >>> t = np.arange(0.0, 10.0, 1.0 / fs)
+    >>> a_w = np.sin(2 * np.pi * 2.5 * t)
+    >>> round(iso2631.crest_factor(a_w), 4)
+    1.4142
+    """
     a = _as_signal(a_w)
     r = weighted_rms(a)
     return float(np.max(np.abs(a)) / r) if r > 0 else 0.0
 
 
 def msdv(a_w_f, fs: float) -> float:
-    """Motion sickness dose value MSDV = [∫ a_w² dt]^½ [m/s^1.5], a_w with Wf (Eq. 11)."""
+    """Motion sickness dose value MSDV = [∫ a_w² dt]^½ (ISO 2631-1:1997 Eq. 11).
+
+    Parameters
+    ----------
+    a_w_f : array_like, shape (n,)
+        Acceleration weighted with Wf [m/s²].
+    fs : float
+        Sampling rate [Hz].
+
+    Returns
+    -------
+    float
+        MSDV [m/s^1.5].
+
+    Examples
+    --------
+    ∫ sin² dt = T/2, so 10 s of a unit sine give √5 = 2.2361:
+
+    >>> import numpy as np
+    >>> from ridecomfort_mj.metrics import iso2631
+    >>> fs = 100.0
+    >>> t = np.arange(0.0, 10.0, 1.0 / fs)
+    >>> a_w = np.sin(2 * np.pi * 2.5 * t)
+    >>> round(iso2631.msdv(a_w, fs), 4)
+    2.2361
+    """
     a = _as_signal(a_w_f)
     return float(math.sqrt(np.sum(a * a) / fs))
 
@@ -178,7 +323,23 @@ def vibration_total_value(values: Mapping[str, float], factors: Mapping[str, flo
         Weighted r.m.s. per axis, e.g. ``{"x": 0.2, "z": 0.5}`` [m/s²; rad/s² for rx, ry, rz].
     factors : mapping
         Multiplying factors k per axis, e.g. :data:`FACTORS_HEALTH_SEAT`. Axes present in
-        ``values`` but not in ``factors`` raise ValueError; absent axes count as zero.
+        ``values`` but not in ``factors`` raise ParameterError; absent axes count as zero.
+
+    Returns
+    -------
+    float
+        a_v [m/s²].
+
+    Examples
+    --------
+    Comfort at the seat surface (k = 1 on x, y, z): 0.3 and 0.4 m/s² add to 0.5 m/s²; for
+    health x counts 1.4 times: [(1.4 · 0.3)² + 0.4²]^½ = 0.58 m/s²:
+
+    >>> from ridecomfort_mj.metrics import iso2631
+    >>> iso2631.vibration_total_value({"x": 0.3, "z": 0.4}, iso2631.FACTORS_COMFORT_SEAT_SURFACE)
+    0.5
+    >>> round(iso2631.vibration_total_value({"x": 0.3, "z": 0.4}, iso2631.FACTORS_HEALTH_SEAT), 4)
+    0.58
     """
     unknown = set(values) - set(factors)
     if unknown:
@@ -189,11 +350,28 @@ def vibration_total_value(values: Mapping[str, float], factors: Mapping[str, flo
 
 
 def comfort_reactions(a_v: float) -> list[str]:
-    """Likely comfort reactions to a vibration total value (ISO 2631-1 Annex C.2.3).
+    """Likely comfort reactions to a vibration total value (ISO 2631-1:1997 Annex C.2.3).
 
     The standard's bands overlap; every band containing ``a_v`` (bounds inclusive) is
-    returned, from the mildest. Example: 0.55 m/s² → ["a little uncomfortable",
-    "fairly uncomfortable"].
+    returned, from the mildest.
+
+    Parameters
+    ----------
+    a_v : float
+        Vibration total value [m/s²], finite and >= 0.
+
+    Returns
+    -------
+    list of str
+        The reactions of :data:`COMFORT_REACTIONS` whose band holds `a_v`.
+
+    Examples
+    --------
+    >>> from ridecomfort_mj.metrics import iso2631
+    >>> iso2631.comfort_reactions(0.55)
+    ['a little uncomfortable', 'fairly uncomfortable']
+    >>> iso2631.comfort_reactions(0.2)
+    ['not uncomfortable']
     """
     if not (a_v >= 0 and math.isfinite(a_v)):
         raise ParameterError(f"a_v must be finite and non-negative, got {a_v!r}")
@@ -223,6 +401,20 @@ def health_guidance_zone(a_w: float, exposure_duration: float, *, equation: str 
     dict
         ``lower``, ``upper`` zone bounds [m/s²] at T, and ``zone``: ``"below"`` (health
         effects not clearly documented), ``"caution"`` or ``"above"`` (health risks likely).
+
+    Raises
+    ------
+    ParameterError
+        T outside 10 min to 24 h, or an unknown equation.
+
+    Examples
+    --------
+    At 4 h the 8 h bounds 0.45 and 0.90 m/s² scale by √2 (Eq. B.1):
+
+    >>> from ridecomfort_mj.metrics import iso2631
+    >>> z = iso2631.health_guidance_zone(0.7, 4 * 3600.0)
+    >>> round(z["lower"], 3), round(z["upper"], 3), z["zone"]
+    (0.636, 1.273, 'caution')
     """
     if not (HGCZ_T_MIN <= exposure_duration <= HGCZ_T_MAX):
         raise ParameterError(
@@ -245,17 +437,58 @@ def health_guidance_zone(a_w: float, exposure_duration: float, *, equation: str 
 
 
 def vdv_guidance_zone(vdv_value: float) -> str:
-    """``"below"``, ``"caution"`` or ``"above"`` the VDV caution zone (Annex B.3.2)."""
+    """Where a VDV lies against the caution zone of ISO 2631-1:1997 Annex B.3.2.
+
+    Parameters
+    ----------
+    vdv_value : float
+        Daily vibration dose value [m/s^1.75].
+
+    Returns
+    -------
+    str
+        ``"below"`` 8.5, ``"caution"`` from 8.5 to 17, ``"above"`` 17 m/s^1.75.
+
+    Examples
+    --------
+    >>> from ridecomfort_mj.metrics import iso2631
+    >>> iso2631.vdv_guidance_zone(5.0), iso2631.vdv_guidance_zone(10.0)
+    ('below', 'caution')
+    """
     if vdv_value < HGCZ_VDV_LOWER:
         return "below"
     return "caution" if vdv_value <= HGCZ_VDV_UPPER else "above"
 
 
 def additional_method_flags(a_w, fs: float) -> dict:
-    """Whether the basic r.m.s. method may underestimate (ISO 2631-1 6.2.1, 6.3.3).
+    """Whether the basic r.m.s. method may underestimate (ISO 2631-1:1997 6.2.1, 6.3.3).
 
-    Returns crest factor > 9, MTVV / a_w > 1.5 and VDV / (a_w T^¼) > 1.75 as booleans,
-    with the ratios.
+    Parameters
+    ----------
+    a_w : array_like, shape (n,)
+        Weighted acceleration [m/s²].
+    fs : float
+        Sampling rate [Hz].
+
+    Returns
+    -------
+    dict
+        ``crest_factor`` [-] and ``crest_factor_exceeds_9``; ``mtvv_ratio`` = MTVV / a_w [-]
+        and ``mtvv_ratio_exceeds_1_5``; ``vdv_ratio`` = VDV / (a_w T^¼) [-] and
+        ``vdv_ratio_exceeds_1_75``. MTVV is NaN for a record shorter than τ = 1 s.
+
+    Examples
+    --------
+    A steady sine needs no additional method; its VDV ratio is (3/8)^¼ √2 = 1.1067:
+
+    >>> import numpy as np
+    >>> from ridecomfort_mj.metrics import iso2631
+    >>> fs = 100.0
+    >>> t = np.arange(0.0, 10.0, 1.0 / fs)
+    >>> a_w = np.sin(2 * np.pi * 2.5 * t)
+    >>> flags = iso2631.additional_method_flags(a_w, fs)
+    >>> round(flags["vdv_ratio"], 4), flags["vdv_ratio_exceeds_1_75"]
+    (1.1067, False)
     """
     a = _as_signal(a_w)
     r = weighted_rms(a)
