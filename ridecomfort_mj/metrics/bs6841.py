@@ -63,11 +63,31 @@ def weighted_signals(
         Default the seat-surface set (x, y: Wd; z: Wb; rotations: We).
     variant : str
         ``"bs6841"`` (default) or ``"dissertation"`` (spec Eq. 76: Wb and Wd only).
+    method, f_max
+        As :func:`ridecomfort_mj.metrics.weighting.apply_weighting`.
 
     Returns
     -------
     dict axis -> ndarray
         Weighted signals [same units].
+
+    Raises
+    ------
+    ParameterError
+        An axis with no weighting in `weightings`.
+
+    Examples
+    --------
+    A vertical 5 Hz sine of 1 m/s² comes out with the r.m.s. |Wb(5 Hz)| / √2:
+
+    >>> import numpy as np
+    >>> from ridecomfort_mj.metrics import bs6841, weighting
+    >>> fs = 400.0
+    >>> t = np.arange(0.0, 10.0, 1.0 / fs)
+    >>> z = bs6841.weighted_signals({"z": np.sin(2 * np.pi * 5.0 * t)}, fs)["z"]
+    >>> gain = abs(weighting.frequency_response("Wb", [5.0], "bs6841")[0])
+    >>> round(float(np.sqrt(np.mean(z[800:] ** 2))), 3), round(float(gain / np.sqrt(2)), 3)
+    (0.725, 0.725)
     """
     out = {}
     for axis, x in signals.items():
@@ -82,14 +102,65 @@ def weighted_signals(
 
 
 def vdv(a_w, fs: float) -> float:
-    """VDV = [∫ a_w⁴ dt]^¼ [m/s^1.75] of one weighted signal (BS 6841:1987 Eq. 4)."""
+    """VDV = [∫ a_w⁴ dt]^¼ of one weighted signal (BS 6841:1987 Eq. 4; as ISO 2631-1 Eq. 5).
+
+    Parameters
+    ----------
+    a_w : array_like, shape (n,)
+        Weighted acceleration [m/s²].
+    fs : float
+        Sampling rate [Hz].
+
+    Returns
+    -------
+    float
+        VDV [m/s^1.75].
+
+    Examples
+    --------
+    ∫ sin⁴ dt = 3T/8 over whole periods: 10 s of a unit sine give (3.75)^¼:
+
+    >>> import numpy as np
+    >>> from ridecomfort_mj.metrics import bs6841
+    >>> fs = 100.0
+    >>> t = np.arange(0.0, 10.0, 1.0 / fs)
+    >>> a_w = np.sin(2 * np.pi * 2.5 * t)
+    >>> round(bs6841.vdv(a_w, fs), 4)
+    1.3916
+    """
     return iso2631.vdv(a_w, fs)
 
 
 def combined_vdv(
     vdv_by_axis: Mapping[str, float], factors: Mapping[str, float] = FACTORS_SEAT_SURFACE
 ) -> float:
-    """Overall VDV = [Σ_j (k_j VDV_j)⁴]^¼ [m/s^1.75] (BS 6841:1987 clause 8, 4th-power sum)."""
+    """Overall VDV = [Σ_j (k_j VDV_j)⁴]^¼ (BS 6841:1987 clause 8, fourth-power sum).
+
+    Parameters
+    ----------
+    vdv_by_axis : mapping axis -> float
+        VDV per axis [m/s^1.75].
+    factors : mapping axis -> float
+        Multiplying factors k_j [-] (default the seat surface: 1 on x, y, z).
+
+    Returns
+    -------
+    float
+        Overall VDV [m/s^1.75].
+
+    Raises
+    ------
+    ParameterError
+        An axis without a factor.
+
+    Examples
+    --------
+    Two equal axes give 2^¼ = 1.1892 times one:
+
+    >>> from ridecomfort_mj.metrics import bs6841
+    >>> round(bs6841.combined_vdv({"x": 1.0, "z": 1.0}), 4)
+    1.1892
+    """
     unknown = set(vdv_by_axis) - set(factors)
     if unknown:
         raise ParameterError(
@@ -99,12 +170,33 @@ def combined_vdv(
 
 
 def estimated_vdv(a_w_rms: float, duration: float) -> float:
-    """Estimated VDV eVDV = 1.4 a_w T^¼ [m/s^1.75] for a crest factor below 6."""
+    """Estimated VDV eVDV = 1.4 a_w T^¼ for a crest factor below 6 (BS 6841:1987 Appendix B).
+
+    Parameters
+    ----------
+    a_w_rms : float
+        Weighted r.m.s. acceleration [m/s²].
+    duration : float
+        Exposure duration T [s].
+
+    Returns
+    -------
+    float
+        eVDV [m/s^1.75].
+
+    Examples
+    --------
+    0.5 m/s² for one hour: 1.4 · 0.5 · 3600^¼ = 5.42 m/s^1.75:
+
+    >>> from ridecomfort_mj.metrics import bs6841
+    >>> round(bs6841.estimated_vdv(0.5, 3600.0), 2)
+    5.42
+    """
     return EVDV_FACTOR * a_w_rms * duration**0.25
 
 
 def quartic_mean_eq77(A_x, A_y, A_z, fs: float) -> float:
-    """Spec Eq. 77: [1/T ∫ ā⁴ dt]^¼ with ā = [A_x² + A_y² + (1.15 A_z)²]^½ [m/s²].
+    """Spec Eq. 77: [1/T ∫ ā⁴ dt]^¼ with ā = [A_x² + A_y² + (1.15 A_z)²]^½.
 
     This is a quartic *mean* (it divides by the duration T = n/fs), named after what it
     computes; BS 6841's VDV does not divide by T. Pass zeros for an absent axis.
@@ -115,6 +207,28 @@ def quartic_mean_eq77(A_x, A_y, A_z, fs: float) -> float:
         Weighted accelerations [m/s²] (the spec weights them with Eq. 76).
     fs : float
         Sampling rate [Hz].
+
+    Returns
+    -------
+    float
+        The quartic mean [m/s²].
+
+    Raises
+    ------
+    ParameterError
+        Arrays that are empty, not 1-D or of different lengths.
+
+    Examples
+    --------
+    Vertical only: 1.15 times the unit sine's quartic mean (3/8)^¼, 0.8999 m/s²:
+
+    >>> import numpy as np
+    >>> from ridecomfort_mj.metrics import bs6841
+    >>> fs = 100.0
+    >>> t = np.arange(0.0, 10.0, 1.0 / fs)
+    >>> a_w = np.sin(2 * np.pi * 2.5 * t)
+    >>> round(bs6841.quartic_mean_eq77(0 * a_w, 0 * a_w, a_w, fs), 4)
+    0.8999
     """
     ax, ay, az = (np.asarray(v, dtype=float) for v in (A_x, A_y, A_z))
     if not (ax.shape == ay.shape == az.shape) or ax.ndim != 1 or ax.size == 0:
@@ -125,7 +239,30 @@ def quartic_mean_eq77(A_x, A_y, A_z, fs: float) -> float:
 
 
 def quartic_mean(a_w) -> float:
-    """Root-mean-quad [1/T ∫ a⁴ dt]^¼ [m/s²] of one signal (the single-axis form of Eq. 77)."""
+    """Root-mean-quad [1/T ∫ a⁴ dt]^¼ of one signal (the single-axis form of Eq. 77).
+
+    Parameters
+    ----------
+    a_w : array_like, shape (n,)
+        Weighted acceleration [m/s²].
+
+    Returns
+    -------
+    float
+        Root-mean-quad [m/s²].
+
+    Examples
+    --------
+    A unit sine's root-mean-quad is (3/8)^¼ = 0.7825:
+
+    >>> import numpy as np
+    >>> from ridecomfort_mj.metrics import bs6841
+    >>> fs = 100.0
+    >>> t = np.arange(0.0, 10.0, 1.0 / fs)
+    >>> a_w = np.sin(2 * np.pi * 2.5 * t)
+    >>> round(bs6841.quartic_mean(a_w), 4)
+    0.7825
+    """
     a = np.asarray(a_w, dtype=float)
     return float(np.mean(a**4) ** 0.25)
 
