@@ -79,8 +79,26 @@ TABLE_15 = (
 
 
 def k_weighting(f) -> np.ndarray:
-    """K weighting W_K(f) [-] of spec Eq. 78 (vertical, seated, VDI 2057:1987): 10√f, 20,
-    160/f; 0 outside 1–80 Hz."""
+    """K weighting W_K(f) of spec Eq. 78 (vertical, seated, VDI 2057:1987).
+
+    Parameters
+    ----------
+    f : array_like
+        Frequencies [Hz].
+
+    Returns
+    -------
+    ndarray
+        W_K [-], shape of `f`: 10 √f on 1-4 Hz, 20 on 4-8 Hz, 160 / f on 8-80 Hz, 0 outside.
+
+    Examples
+    --------
+    The three pieces meet at 4 Hz (10 √4 = 20) and at 8 Hz (160 / 8 = 20):
+
+    >>> from ridecomfort_mj.metrics import vdi2057
+    >>> vdi2057.k_weighting([1.0, 4.0, 8.0, 16.0, 100.0])
+    array([10., 20., 20., 10.,  0.])
+    """
     f = np.asarray(f, dtype=float)
     w = np.zeros_like(f)
     lo = (f >= 1.0) & (f < 4.0)
@@ -118,6 +136,30 @@ def k_value(a_z, fs: float) -> float:
         Unweighted vertical seat acceleration [m/s²].
     fs : float
         Sampling rate [Hz].
+
+    Returns
+    -------
+    float
+        K [-] (a weighted r.m.s. acceleration read as a number; :data:`EDITION`).
+
+    Raises
+    ------
+    ParameterError
+        A signal that is not 1-D or has fewer than 2 samples.
+
+    Examples
+    --------
+    A sinusoid of amplitude A at f reads K = W_K(f) A / √2: 0.1 m/s² at 6 Hz (W_K = 20)
+    gives √2 = 1.414, "It feels good" in Table 15:
+
+    >>> import numpy as np
+    >>> from ridecomfort_mj.metrics import vdi2057
+    >>> fs = 200.0
+    >>> t = np.arange(0.0, 10.0, 1.0 / fs)
+    >>> a_z = 0.1 * np.sin(2 * np.pi * 6.0 * t)
+    >>> K = vdi2057.k_value(a_z, fs)
+    >>> round(K, 4), vdi2057.interpret_k(K)
+    (1.4142, 'It feels good')
     """
     f, amp = _rms_lines(a_z, fs)
     return float(np.sqrt(np.sum((k_weighting(f) * amp) ** 2)))
@@ -158,6 +200,20 @@ def k_value_dissertation(
     ------
     ParameterError
         For an unknown ``form``.
+
+    Examples
+    --------
+    The two readings are tied by K_spectral = K_line_sum · √Δf, with Δf = 1/T = 0.1 Hz here:
+
+    >>> import numpy as np
+    >>> from ridecomfort_mj.metrics import vdi2057
+    >>> fs = 200.0
+    >>> t = np.arange(0.0, 10.0, 1.0 / fs)
+    >>> a_z = 0.1 * np.sin(2 * np.pi * 6.0 * t)
+    >>> spectral = vdi2057.k_value_dissertation(a_z, fs)
+    >>> line_sum = vdi2057.k_value_dissertation(a_z, fs, form="line_sum")
+    >>> round(spectral, 4), round(line_sum * 0.1**0.5, 4)
+    (0.6052, 0.6052)
     """
     if form not in K_FORMS:
         raise ParameterError(f"unknown VDI 2057 K form {form!r}; available: {list(K_FORMS)}")
@@ -166,10 +222,34 @@ def k_value_dissertation(
 
 
 def k_spectral_eq79(A_z, fs: float) -> float:
-    """Eq. 78–79 on an already weighted signal as a spectral integral [m s⁻² Hz^½].
+    """Eq. 78–79 on an already weighted signal as a spectral integral.
 
     K = Σ_k W_K(f_k) √G(f_k) Δf over the DFT lines in 1–80 Hz, with G(f_k) = a_rms,k² / Δf
     the one-sided periodogram [(m/s²)²/Hz] and Δf = fs / n = 1/T the line spacing [Hz].
+
+    Parameters
+    ----------
+    A_z : array_like, shape (n,)
+        Weighted vertical acceleration [m/s²].
+    fs : float
+        Sampling rate [Hz].
+
+    Returns
+    -------
+    float
+        K [m s⁻² Hz^½].
+
+    Examples
+    --------
+    A sinusoid, one spectral line, reads W_K a_rms √Δf: 20 · 0.0707 · √0.1 = 0.4472:
+
+    >>> import numpy as np
+    >>> from ridecomfort_mj.metrics import vdi2057
+    >>> fs = 200.0
+    >>> t = np.arange(0.0, 10.0, 1.0 / fs)
+    >>> a_z = 0.1 * np.sin(2 * np.pi * 6.0 * t)
+    >>> round(vdi2057.k_spectral_eq79(a_z, fs), 4)
+    0.4472
     """
     f, amp = _rms_lines(A_z, fs)
     df = fs / np.asarray(A_z).size
@@ -178,19 +258,64 @@ def k_spectral_eq79(A_z, fs: float) -> float:
 
 
 def k_sum_eq79(A_z, fs: float) -> float:
-    """Eq. 78–79 on an already weighted signal, line-sum reading: Σ_k W_K(f_k) A_z,rms(f_k)
-    over 1–80 Hz [-].
+    """Eq. 78–79 on an already weighted signal, line-sum reading: Σ_k W_K(f_k) A_z,rms(f_k).
 
-    The sum runs over every DFT line, so spectral leakage (a filter's start transient, a
-    frequency between lines) adds to it; for a periodic signal with whole periods in the
-    record it equals Σ_i W_K(f_i) A_i/√2 over its harmonics.
+    The sum runs over every DFT line in 1–80 Hz, so spectral leakage (a filter's start
+    transient, a frequency between lines) adds to it; for a periodic signal with whole
+    periods in the record it equals Σ_i W_K(f_i) A_i/√2 over its harmonics.
+
+    Parameters
+    ----------
+    A_z : array_like, shape (n,)
+        Weighted vertical acceleration [m/s²].
+    fs : float
+        Sampling rate [Hz].
+
+    Returns
+    -------
+    float
+        K [-].
+
+    Examples
+    --------
+    One harmonic, 0.1 m/s² at 6 Hz: 20 · 0.1 / √2 = 1.4142:
+
+    >>> import numpy as np
+    >>> from ridecomfort_mj.metrics import vdi2057
+    >>> fs = 200.0
+    >>> t = np.arange(0.0, 10.0, 1.0 / fs)
+    >>> a_z = 0.1 * np.sin(2 * np.pi * 6.0 * t)
+    >>> round(vdi2057.k_sum_eq79(a_z, fs), 4)
+    1.4142
     """
     f, amp = _rms_lines(A_z, fs)
     return float(np.sum(k_weighting(f) * amp))
 
 
 def interpret_k(K: float) -> str:
-    """Verbal description of a K value from spec Table 15 (K up to each listed bound)."""
+    """Verbal description of a K value from spec Table 15 (K up to each listed bound).
+
+    Parameters
+    ----------
+    K : float
+        K value, >= 0.
+
+    Returns
+    -------
+    str
+        The label of the first bound of :data:`TABLE_15` that K does not exceed.
+
+    Raises
+    ------
+    ParameterError
+        A negative or NaN K.
+
+    Examples
+    --------
+    >>> from ridecomfort_mj.metrics import vdi2057
+    >>> vdi2057.interpret_k(0.2), vdi2057.interpret_k(100.0)
+    ('The first sensations appear', 'Above the range of Table 15 (K > 63)')
+    """
     if not (K >= 0):
         raise ParameterError(f"K must be non-negative, got {K!r}")
     for bound, label in TABLE_15:
