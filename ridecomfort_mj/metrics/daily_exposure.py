@@ -43,14 +43,73 @@ def _status(value: float, action: float, limit: float) -> str:
 
 
 def a8(a_w: float, exposure_duration: float, axis: str) -> float:
-    """A(8) = k a_w sqrt(T / 8 h) [m/s²] of one axis (k from ISO 2631-1 7.2.3)."""
+    """A(8) = k a_w sqrt(T / 8 h) of one axis (k from ISO 2631-1:1997 7.2.3).
+
+    Parameters
+    ----------
+    a_w : float
+        Weighted r.m.s. of the axis over the record [m/s²].
+    exposure_duration : float
+        Daily exposure T [s], > 0.
+    axis : {"x", "y", "z"}
+        The axis (k = 1.4, 1.4, 1.0).
+
+    Returns
+    -------
+    float
+        A(8) [m/s²].
+
+    Raises
+    ------
+    ParameterError
+        A daily exposure that is not positive and finite.
+
+    Examples
+    --------
+    0.5 m/s² for 2 h is a quarter of the reference period: A(8) = 0.5 · √(1/4) = 0.25 m/s²
+    vertically and 1.4 times that fore-and-aft:
+
+    >>> from ridecomfort_mj.metrics import daily_exposure
+    >>> daily_exposure.a8(0.5, 2 * 3600.0, "z"), round(daily_exposure.a8(0.5, 2 * 3600.0, "x"), 3)
+    (0.25, 0.35)
+    """
     if not (exposure_duration > 0 and math.isfinite(exposure_duration)):
         raise ParameterError(f"daily exposure must be positive [s], got {exposure_duration!r}")
     return FACTORS_HEALTH_SEAT[axis] * a_w * math.sqrt(exposure_duration / REFERENCE_PERIOD)
 
 
 def daily_vdv(vdv: float, measured_duration: float, exposure_duration: float, axis: str) -> float:
-    """k VDV (T / T_meas)^¼ [m/s^1.75] of one axis."""
+    """Daily VDV k VDV_meas (T / T_meas)^¼ of one axis.
+
+    Parameters
+    ----------
+    vdv : float
+        VDV of the axis over the record [m/s^1.75].
+    measured_duration : float
+        The record's duration T_meas [s], > 0.
+    exposure_duration : float
+        Daily exposure T [s], > 0.
+    axis : {"x", "y", "z"}
+        The axis (k = 1.4, 1.4, 1.0).
+
+    Returns
+    -------
+    float
+        Daily VDV [m/s^1.75].
+
+    Raises
+    ------
+    ParameterError
+        A duration that is not positive.
+
+    Examples
+    --------
+    Sixteen repetitions of a record double its VDV (16^¼ = 2):
+
+    >>> from ridecomfort_mj.metrics import daily_exposure
+    >>> daily_exposure.daily_vdv(2.0, 60.0, 16 * 60.0, "z")
+    4.0
+    """
     if not (measured_duration > 0 and exposure_duration > 0):
         raise ParameterError(
             f"durations must be positive [s], got measured {measured_duration!r}, "
@@ -81,6 +140,27 @@ def daily_exposure(
     dict
         ``a8_per_axis``, ``a8`` (the highest) with ``a8_axis``, ``a8_status``;
         ``vdv_per_axis``, ``vdv`` with ``vdv_axis``, ``vdv_status``; the four values.
+
+    Raises
+    ------
+    ParameterError
+        None of the x, y, z axes, or a duration that is not positive.
+
+    Examples
+    --------
+    A 10 min record with a_wx = 0.3, a_wz = 0.5 m/s² and VDVs 3 and 4 m/s^1.75, taken as an
+    8 h day: A(8) is 1.4 · 0.3 = 0.42 (x) and 0.5 m/s² (z), equal to the action value
+    0.5 m/s² (a value counts as above only when it exceeds it); the daily VDV of x is
+    1.4 · 3 · 48^¼ = 11.06 m/s^1.75, above the action value of 9.1:
+
+    >>> from ridecomfort_mj.metrics import daily_exposure
+    >>> r = daily_exposure.daily_exposure(
+    ...     {"x": 0.3, "z": 0.5}, {"x": 3.0, "z": 4.0},
+    ...     measured_duration=600.0, exposure_duration=8 * 3600.0)
+    >>> r["a8_axis"], round(r["a8"], 2), r["a8_status"]
+    ('z', 0.5, 'below the action value')
+    >>> r["vdv_axis"], round(r["vdv"], 2), r["vdv_status"]
+    ('x', 11.06, 'above the action value')
     """
     axes = [a for a in ("x", "y", "z") if a in a_w]
     if not axes:
