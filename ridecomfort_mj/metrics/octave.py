@@ -49,25 +49,108 @@ _NOMINAL_DECADE = (1.0, 1.25, 1.6, 2.0, 2.5, 3.15, 4.0, 5.0, 6.3, 8.0)
 
 
 def mid_band(x: int) -> float:
-    """Exact mid-band frequency f_m = 10^(x/10) [Hz] of band index `x`."""
+    """Exact mid-band frequency f_m = 10^(x/10) of band index `x` (IEC 61260-1 Eq. 1).
+
+    Parameters
+    ----------
+    x : int
+        Band index (0: 1 Hz, 10: 10 Hz).
+
+    Returns
+    -------
+    float
+        f_m [Hz].
+
+    Examples
+    --------
+    >>> from ridecomfort_mj.metrics import octave
+    >>> octave.mid_band(10), round(octave.mid_band(5), 3), round(octave.mid_band(19), 3)
+    (10.0, 3.162, 79.433)
+    """
     return 10.0 ** (x / 10.0)
 
 
 def nominal(x: int) -> float:
-    """Nominal mid-band frequency of band `x` (IEC 61260-1 Annex E) [Hz]."""
+    """Nominal mid-band frequency of band `x` (IEC 61260-1 Annex E).
+
+    Parameters
+    ----------
+    x : int
+        Band index.
+
+    Returns
+    -------
+    float
+        The label [Hz]: 0.5, 0.63, 0.8, 1, 1.25, ... 80.
+
+    Examples
+    --------
+    The whole-body bands of ISO 2631-1 run from 0.5 to 80 Hz (x = -3 ... 19); 10^0.5 Hz is
+    labelled 3.15 Hz:
+
+    >>> from ridecomfort_mj.metrics import octave
+    >>> [octave.nominal(x) for x in (-3, 0, 5, 19)]
+    [0.5, 1.0, 3.15, 80.0]
+    """
     decade, k = divmod(x, 10)
     return round(_NOMINAL_DECADE[k] * 10.0**decade, 6)
 
 
 def band_edges(x: int) -> tuple[float, float]:
-    """Lower and upper band-edge frequencies f_1, f_2 [Hz] of band `x`."""
+    """Lower and upper band-edge frequencies f_1, f_2 = f_m G^(∓1/6) of band `x`.
+
+    Parameters
+    ----------
+    x : int
+        Band index.
+
+    Returns
+    -------
+    (float, float)
+        f_1, f_2 [Hz]; their ratio is G^(1/3) = 10^0.1 (one third of an octave).
+
+    Examples
+    --------
+    >>> from ridecomfort_mj.metrics import octave
+    >>> f1, f2 = octave.band_edges(0)
+    >>> round(f1, 3), round(f2, 3), round(f2 / f1, 4)
+    (0.891, 1.122, 1.2589)
+    """
     fm = mid_band(x)
     r = OCTAVE_RATIO ** (1.0 / (2 * BANDS_PER_OCTAVE))
     return fm / r, fm * r
 
 
 def band_sos(x: int, fs: float) -> np.ndarray:
-    """Second-order sections of band `x`'s filter at sampling rate `fs` [Hz]."""
+    """Second-order sections of band `x`'s Butterworth band-pass at sampling rate `fs`.
+
+    Parameters
+    ----------
+    x : int
+        Band index.
+    fs : float
+        Sampling rate [Hz].
+
+    Returns
+    -------
+    ndarray, shape (BUTTERWORTH_ORDER, 6)
+        ``scipy.signal.sosfilt`` coefficients.
+
+    Raises
+    ------
+    ParameterError
+        The band's upper edge lies above 0.8 of the Nyquist frequency.
+
+    Examples
+    --------
+    >>> from ridecomfort_mj.metrics import octave
+    >>> octave.band_sos(10, 200.0).shape
+    (3, 6)
+    >>> octave.band_sos(19, 200.0)
+    Traceback (most recent call last):
+    ...
+    ridecomfort_mj.errors.ParameterError: one-third-octave band 80 Hz needs fs > 222.8 Hz, got 200 Hz
+    """
     f1, f2 = band_edges(x)
     if f2 > NYQUIST_FRACTION * fs / 2:
         raise ParameterError(
@@ -95,6 +178,24 @@ def third_octave_rms(x, fs: float, bands=WHOLE_BODY_BANDS) -> dict:
         ``nominal_hz``, ``mid_band_hz``, ``lower_hz``, ``upper_hz`` and ``rms`` (same unit
         as `x`), lists over the bands that fit below 0.8 × Nyquist; ``skipped_hz`` lists
         the nominal frequencies left out for the sampling rate.
+
+    Raises
+    ------
+    ParameterError
+        A signal that is not 1-D or shorter than 2 samples, or a bad sampling rate.
+
+    Examples
+    --------
+    A 10 Hz sine of amplitude 1 reads its r.m.s. 1/√2 = 0.707 in the 10 Hz band (within
+    1 %), little in its neighbours:
+
+    >>> import numpy as np
+    >>> from ridecomfort_mj.metrics import octave
+    >>> fs = 400.0
+    >>> t = np.arange(0.0, 20.0, 1.0 / fs)
+    >>> r = octave.third_octave_rms(np.sin(2 * np.pi * 10.0 * t), fs, bands=(9, 10, 11))
+    >>> r["nominal_hz"], [round(v, 2) for v in r["rms"]]
+    ([8.0, 10.0, 12.5], [0.09, 0.71, 0.09])
     """
     x = np.asarray(x, dtype=float)
     if x.ndim != 1 or x.size < 2:
