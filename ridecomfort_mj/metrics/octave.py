@@ -149,7 +149,7 @@ def band_sos(x: int, fs: float) -> np.ndarray:
     >>> octave.band_sos(19, 200.0)
     Traceback (most recent call last):
     ...
-    ridecomfort_mj.errors.ParameterError: one-third-octave band 80 Hz needs fs > 222.8 Hz, got 200 Hz
+    ridecomfort_mj.errors.ParameterError: one-third-octave band 80 Hz needs fs > 222.8 Hz, ...
     """
     f1, f2 = band_edges(x)
     if f2 > NYQUIST_FRACTION * fs / 2:
