@@ -91,7 +91,7 @@ DEFAULT_VERTICAL_FILTER: AbsorbedPowerFilter | None = VERTICAL_FILTER
 def absorbed_power(
     a_z, fs: float, filt: AbsorbedPowerFilter | None = DEFAULT_VERTICAL_FILTER
 ) -> float:
-    """Average vertical absorbed power P = mean(y²), y = H_P · a_z [W].
+    """Average vertical absorbed power P = mean(y²), y = H_P · a_z.
 
     Evaluated in the frequency domain (P = Σ_k |H_P(j2πf_k)|² a_rms,k², the steady-state
     value of the filter output's mean square; the mean of a_z is removed).
@@ -104,6 +104,31 @@ def absorbed_power(
         Sampling rate [Hz].
     filt : AbsorbedPowerFilter
         The absorbed-power filter, default :data:`VERTICAL_FILTER`.
+
+    Returns
+    -------
+    float
+        P [W].
+
+    Raises
+    ------
+    ParameterError
+        No filter, or a signal that is not finite, 1-D and at least 2 samples long.
+
+    Examples
+    --------
+    1 m/s² r.m.s. at 4.5 Hz, near the curve's peak K = 2.24 W/(m/s²)², absorbs 2.24 W; the
+    6 W ride limit is passed at 1.64 m/s² (module docstring):
+
+    >>> import numpy as np
+    >>> from ridecomfort_mj.metrics import absorbed_power
+    >>> fs = 200.0
+    >>> t = np.arange(0.0, 10.0, 1.0 / fs)
+    >>> a_z = np.sqrt(2.0) * np.sin(2 * np.pi * 4.5 * t)  # 1 m/s² r.m.s. at 4.5 Hz
+    >>> round(absorbed_power.absorbed_power(a_z, fs), 2)
+    2.24
+    >>> absorbed_power.exceeds_comfort_limit(absorbed_power.absorbed_power(1.64 * a_z, fs))
+    True
     """
     if filt is None:
         raise ParameterError(
@@ -116,7 +141,7 @@ def absorbed_power(
 def absorbed_power_spectral(
     a_z, fs: float, coefficient: Callable[[np.ndarray], np.ndarray]
 ) -> float:
-    """P = Σ_k K(f_k) a_rms,k² [W] over the one-sided DFT lines of ``a_z``.
+    """P = Σ_k K(f_k) a_rms,k² over the one-sided DFT lines of ``a_z``.
 
     Parameters
     ----------
@@ -126,6 +151,28 @@ def absorbed_power_spectral(
         Sampling rate [Hz].
     coefficient : callable
         K(f) [W/(m/s²)²] for an array of frequencies [Hz].
+
+    Returns
+    -------
+    float
+        P [W].
+
+    Raises
+    ------
+    ParameterError
+        A signal that is not finite, 1-D and at least 2 samples long.
+
+    Examples
+    --------
+    With K = 1 the sum is the signal's variance (Parseval), 1 (m/s²)² here:
+
+    >>> import numpy as np
+    >>> from ridecomfort_mj.metrics import absorbed_power
+    >>> fs = 200.0
+    >>> t = np.arange(0.0, 10.0, 1.0 / fs)
+    >>> a_z = np.sqrt(2.0) * np.sin(2 * np.pi * 4.5 * t)  # 1 m/s² r.m.s. at 4.5 Hz
+    >>> round(absorbed_power.absorbed_power_spectral(a_z, fs, np.ones_like), 6)
+    1.0
     """
     x = np.asarray(a_z, dtype=float)
     if x.ndim != 1 or x.size < 2 or not np.all(np.isfinite(x)):
@@ -141,5 +188,22 @@ def absorbed_power_spectral(
 
 
 def exceeds_comfort_limit(power_w: float) -> bool:
-    """Whether an absorbed power exceeds the 6 W ride limit."""
+    """Whether an absorbed power exceeds the 6 W ride limit (:data:`COMFORT_LIMIT_W`).
+
+    Parameters
+    ----------
+    power_w : float
+        Absorbed power [W].
+
+    Returns
+    -------
+    bool
+        True above 6 W.
+
+    Examples
+    --------
+    >>> from ridecomfort_mj.metrics import absorbed_power
+    >>> absorbed_power.exceeds_comfort_limit(5.9), absorbed_power.exceeds_comfort_limit(6.1)
+    (False, True)
+    """
     return bool(power_w > COMFORT_LIMIT_W)
