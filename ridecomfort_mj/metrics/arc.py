@@ -49,7 +49,34 @@ UNIFORM_RTOL = 1e-6
 
 
 def time_step(t) -> float:
-    """Uniform time step of ``t`` [s]; ValueError if not uniform and increasing."""
+    """Uniform time step of `t` (relative tolerance :data:`UNIFORM_RTOL`).
+
+    Parameters
+    ----------
+    t : array_like, shape (n,)
+        Time base [s], n >= 2.
+
+    Returns
+    -------
+    float
+        The median step Δt [s].
+
+    Raises
+    ------
+    ParameterError
+        Fewer than 2 samples, a time base that does not increase, or a step that differs
+        from the median (the message names the first one).
+
+    Examples
+    --------
+    >>> from ridecomfort_mj.metrics import arc
+    >>> arc.time_step([0.0, 0.5, 1.0, 1.5])
+    0.5
+    >>> arc.time_step([0.0, 0.1, 0.3])
+    Traceback (most recent call last):
+    ...
+    ridecomfort_mj.errors.ParameterError: time base is not uniform: step 0 (0 s -> 0.1 s) is...
+    """
     t = np.asarray(t, dtype=float)
     if t.ndim != 1 or t.size < 2:
         raise ParameterError("time base must be a 1-D array with at least 2 samples")
@@ -87,10 +114,40 @@ def _check(t, q: Mapping[str, np.ndarray], names) -> tuple[float, dict[str, np.n
 def normalized_deflections(
     q: Mapping[str, np.ndarray], q0: Mapping[str, float], names=None
 ) -> dict[str, np.ndarray]:
-    """Eq. 80: q*_i = (q_i − q0_i) / q0_i [-] for each name (default: all of ``q``).
+    """Eq. 80: q*_i = (q_i − q0_i) / q0_i for each name (default: all of `q`).
 
-    Raises ValueError for a missing or zero static deflection q0_i (the normalization is
-    undefined there).
+    Parameters
+    ----------
+    q : mapping name -> array
+        Deflection histories [m; rad].
+    q0 : mapping name -> float
+        Static deflections, same units.
+    names : sequence of str, optional
+        Terms to normalize (default every key of `q`).
+
+    Returns
+    -------
+    dict name -> ndarray
+        q*_i [-].
+
+    Raises
+    ------
+    ParameterError
+        A missing, zero or non-finite static deflection (Eq. 80 is undefined there).
+
+    Examples
+    --------
+    Every term oscillating 10 % about its static deflection, q* = 0.1 sin(2π 2 t), gives
+    E* = 0.1² T / 2 = 0.05 s over T = 10 s of whole periods:
+
+    >>> import numpy as np
+    >>> from ridecomfort_mj.metrics import arc
+    >>> t = np.arange(0.0, 10.0, 0.01)
+    >>> q0 = {k: -1e-3 for k in arc.ARC_TERMS_9}  # static deflections [m or rad]
+    >>> q = {k: q0[k] * (1 + 0.1 * np.sin(2 * np.pi * 2.0 * t)) for k in q0}
+    >>> q_star = arc.normalized_deflections(q, q0, ["L5S1_axial"])["L5S1_axial"]
+    >>> round(float(q_star.max()), 2)
+    0.1
     """
     names = tuple(q) if names is None else tuple(names)
     out = {}
@@ -107,17 +164,56 @@ def normalized_deflections(
 
 
 def energy_time(q_star, dt: float) -> float:
-    """E* = ∫ q*² dt ≈ Σ q*_k² Δt [s] (Eq. 82, time domain)."""
+    """E* = ∫ q*² dt ≈ Σ q*_k² Δt (Eq. 82, time domain).
+
+    Parameters
+    ----------
+    q_star : array_like, shape (n,)
+        Normalized deflection q* [-].
+    dt : float
+        Time step [s].
+
+    Returns
+    -------
+    float
+        E* [s].
+
+    Examples
+    --------
+    Every term oscillating 10 % about its static deflection, q* = 0.1 sin(2π 2 t), gives
+    E* = 0.1² T / 2 = 0.05 s over T = 10 s of whole periods:
+
+    >>> import numpy as np
+    >>> from ridecomfort_mj.metrics import arc
+    >>> t = np.arange(0.0, 10.0, 0.01)
+    >>> q0 = {k: -1e-3 for k in arc.ARC_TERMS_9}  # static deflections [m or rad]
+    >>> q = {k: q0[k] * (1 + 0.1 * np.sin(2 * np.pi * 2.0 * t)) for k in q0}
+    >>> q_star = arc.normalized_deflections(q, q0)["L5S1_axial"]
+    >>> round(arc.energy_time(q_star, 0.01), 6), round(arc.energy_frequency(q_star, 0.01), 6)
+    (0.05, 0.05)
+    """
     q_star = np.asarray(q_star, dtype=float)
     return float(np.sum(q_star * q_star) * dt)
 
 
 def energy_frequency(q_star, dt: float) -> float:
-    """E* = 1/(2π) ∫ |Q*(ω)|² dω [s] (Eq. 82, frequency domain, Parseval).
+    """E* = 1/(2π) ∫ |Q*(ω)|² dω (Eq. 82, frequency domain, Parseval).
 
     Q*(ω_k) = Δt · Σ_n q*_n e^{−iω_k nΔt} on the DFT grid ω_k = 2πk/(NΔt), so
     dω = 2π/(NΔt); the one-sided spectrum counts every line except DC (and Nyquist for
-    even N) twice.
+    even N) twice. It equals :func:`energy_time` to rounding (see its example).
+
+    Parameters
+    ----------
+    q_star : array_like, shape (n,)
+        Normalized deflection q* [-].
+    dt : float
+        Time step [s].
+
+    Returns
+    -------
+    float
+        E* [s].
     """
     x = np.asarray(q_star, dtype=float)
     n = x.size
@@ -138,18 +234,44 @@ def energies(
     names=ARC_TERMS_9,
     method: str = "time",
 ) -> dict[str, float]:
-    """Normalized energies E*_i of Eq. 82 [s] for each term.
+    """Normalized energies E*_i of Eq. 82 for each term.
 
     Parameters
     ----------
     t : array_like, shape (n,)
         Uniform time base [s].
-    q, q0 : mappings
-        Deflection histories and static deflections (m or rad).
+    q : mapping name -> array, shape (n,)
+        Deflection histories [m; rad for rotary terms].
+    q0 : mapping name -> float
+        Static (equilibrium) deflections, same units, non-zero.
     names : sequence of str
         Terms, default the nine of Eq. 80.
     method : {"time", "frequency"}
         Time-domain integral or Parseval's frequency-domain integral.
+
+    Returns
+    -------
+    dict name -> float
+        E*_i [s].
+
+    Raises
+    ------
+    ParameterError
+        A non-uniform time base, a missing or non-finite deflection, a zero static
+        deflection, an unknown method.
+
+    Examples
+    --------
+    Every term oscillating 10 % about its static deflection, q* = 0.1 sin(2π 2 t), gives
+    E* = 0.1² T / 2 = 0.05 s over T = 10 s of whole periods:
+
+    >>> import numpy as np
+    >>> from ridecomfort_mj.metrics import arc
+    >>> t = np.arange(0.0, 10.0, 0.01)
+    >>> q0 = {k: -1e-3 for k in arc.ARC_TERMS_9}  # static deflections [m or rad]
+    >>> q = {k: q0[k] * (1 + 0.1 * np.sin(2 * np.pi * 2.0 * t)) for k in q0}
+    >>> round(arc.energies(t, q, q0)["Neck_rotary"], 6)
+    0.05
     """
     dt, qq = _check(t, q, names)
     qs = normalized_deflections(qq, q0, names)
@@ -163,7 +285,31 @@ def energies(
 
 
 def arc_weights(energy: Mapping[str, float]) -> tuple[dict[str, float], str]:
-    """Eq. 83: w_i = E*_i / min_j E*_j; returns the weights and the minimum-energy term."""
+    """Eq. 83: w_i = E*_i / min_j E*_j.
+
+    Parameters
+    ----------
+    energy : mapping name -> float
+        E*_i [s], positive.
+
+    Returns
+    -------
+    weights : dict name -> float
+        w_i [-] (1 for the minimum-energy term).
+    k_min : str
+        The minimum-energy term.
+
+    Raises
+    ------
+    ParameterError
+        No energies, or a minimum that is not positive.
+
+    Examples
+    --------
+    >>> from ridecomfort_mj.metrics import arc
+    >>> arc.arc_weights({"L5S1_axial": 0.05, "L4L5_shear": 0.2})
+    ({'L5S1_axial': 1.0, 'L4L5_shear': 4.0}, 'L5S1_axial')
+    """
     if not energy:
         raise ParameterError("no energies given")
     k_min = min(energy, key=lambda k: energy[k])
@@ -181,14 +327,16 @@ def arc_running(
     q0: Mapping[str, float],
     weights: Mapping[str, float] = EQ84_WEIGHTS,
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Running ARC(t) = ∫_0^t Σ_i w_i q*_i² dt' [s] (Eq. 81/84; Fig. 42 plots its growth).
+    """Running ARC(t) = ∫_0^t Σ_i w_i q*_i² dt' (Eq. 81/84; Fig. 42 plots its growth).
 
     Parameters
     ----------
     t : array_like, shape (n,)
         Uniform time base [s].
-    q, q0 : mappings
-        Deflections and static deflections (m or rad) for every term of ``weights``.
+    q : mapping name -> array, shape (n,)
+        Deflection histories [m; rad for rotary terms].
+    q0 : mapping name -> float
+        Static (equilibrium) deflections, same units, non-zero.
     weights : mapping
         Term weights; default Eq. 84's six terms. For the nine-term Eq. 81 pass the
         weights of :func:`arc_weights`.
@@ -198,7 +346,24 @@ def arc_running(
     t_end : ndarray, shape (n,)
         Time at the end of each sample interval, t_k + Δt [s].
     arc : ndarray, shape (n,)
-        Running integral; ``arc[-1]`` equals :func:`arc_total`.
+        Running integral [s]; ``arc[-1]`` equals :func:`arc_total`.
+
+    Examples
+    --------
+    Every term oscillating 10 % about its static deflection, q* = 0.1 sin(2π 2 t), gives
+    E* = 0.1² T / 2 = 0.05 s over T = 10 s of whole periods:
+
+    >>> import numpy as np
+    >>> from ridecomfort_mj.metrics import arc
+    >>> t = np.arange(0.0, 10.0, 0.01)
+    >>> q0 = {k: -1e-3 for k in arc.ARC_TERMS_9}  # static deflections [m or rad]
+    >>> q = {k: q0[k] * (1 + 0.1 * np.sin(2 * np.pi * 2.0 * t)) for k in q0}
+
+    Eq. 84's weights sum to 19.96, so ARC ends at 19.96 · 0.05 = 0.998 s:
+
+    >>> t_end, running = arc.arc_running(t, q, q0)
+    >>> round(float(t_end[-1]), 6), round(float(running[-1]), 6)
+    (10.0, 0.998)
     """
     names = tuple(weights)
     dt, qq = _check(t, q, names)
@@ -214,12 +379,77 @@ def arc_total(
     q0: Mapping[str, float],
     weights: Mapping[str, float] = EQ84_WEIGHTS,
 ) -> float:
-    """Total ARC = Σ_i w_i E*_i [s] (Eq. 81/84 over the whole record)."""
+    """Total ARC = Σ_i w_i E*_i (Eq. 81/84 over the whole record).
+
+    Parameters
+    ----------
+    t : array_like, shape (n,)
+        Uniform time base [s].
+    q : mapping name -> array, shape (n,)
+        Deflection histories [m; rad for rotary terms].
+    q0 : mapping name -> float
+        Static (equilibrium) deflections, same units, non-zero.
+    weights : mapping
+        Term weights; default Eq. 84's six terms.
+
+    Returns
+    -------
+    float
+        ARC [s].
+
+    Examples
+    --------
+    Every term oscillating 10 % about its static deflection, q* = 0.1 sin(2π 2 t), gives
+    E* = 0.1² T / 2 = 0.05 s over T = 10 s of whole periods:
+
+    >>> import numpy as np
+    >>> from ridecomfort_mj.metrics import arc
+    >>> t = np.arange(0.0, 10.0, 0.01)
+    >>> q0 = {k: -1e-3 for k in arc.ARC_TERMS_9}  # static deflections [m or rad]
+    >>> q = {k: q0[k] * (1 + 0.1 * np.sin(2 * np.pi * 2.0 * t)) for k in q0}
+    >>> round(arc.arc_total(t, q, q0), 6)
+    0.998
+    """
     return float(arc_running(t, q, q0, weights)[1][-1])
 
 
 def arc_nine_term(t, q: Mapping[str, np.ndarray], q0: Mapping[str, float]) -> dict:
-    """Eq. 81 with its own Eq. 83 weights: energies, weights, minimum term and ARC total."""
+    """Eq. 81 with its own Eq. 83 weights: energies, weights, minimum term and ARC total.
+
+    Parameters
+    ----------
+    t : array_like, shape (n,)
+        Uniform time base [s].
+    q : mapping name -> array, shape (n,)
+        Deflection histories [m; rad for rotary terms].
+    q0 : mapping name -> float
+        Static (equilibrium) deflections, same units, non-zero.
+        All nine terms of :data:`ARC_TERMS_9`.
+
+    Returns
+    -------
+    dict
+        ``energies`` (E*_i [s]), ``weights`` (w_i [-]), ``min_energy_term`` and ``arc`` [s].
+
+    Examples
+    --------
+    Every term oscillating 10 % about its static deflection, q* = 0.1 sin(2π 2 t), gives
+    E* = 0.1² T / 2 = 0.05 s over T = 10 s of whole periods:
+
+    >>> import numpy as np
+    >>> from ridecomfort_mj.metrics import arc
+    >>> t = np.arange(0.0, 10.0, 0.01)
+    >>> q0 = {k: -1e-3 for k in arc.ARC_TERMS_9}  # static deflections [m or rad]
+    >>> q = {k: q0[k] * (1 + 0.1 * np.sin(2 * np.pi * 2.0 * t)) for k in q0}
+
+    With L4L5 shear at twice the amplitude its energy, hence its weight, is 4 times the
+    others': ARC = 8 · 1 · 0.05 + 4 · 0.2 = 1.2 s.
+
+    >>> q["L4L5_shear"] = q0["L4L5_shear"] * (1 + 0.2 * np.sin(2 * np.pi * 2.0 * t))
+    >>> r = arc.arc_nine_term(t, q, q0)
+    >>> round(r["weights"]["L4L5_shear"], 6), r["min_energy_term"], round(r["arc"], 6)
+    (4.0, 'L5S1_axial', 1.2)
+    """
     e = energies(t, q, q0, names=ARC_TERMS_9)
     w, k_min = arc_weights(e)
     return {
