@@ -108,7 +108,28 @@ MIN_SAMPLING_RATE = 160.0
 
 
 def transfer_function(f) -> np.ndarray:
-    """The seat-to-spine transfer function H at frequencies `f` [Hz] (Formula 1), complex."""
+    """The seat-to-spine transfer function H at frequencies `f` (Formula 1).
+
+    Parameters
+    ----------
+    f : array_like
+        Frequencies [Hz].
+
+    Returns
+    -------
+    ndarray of complex
+        H [-], shape of `f`.
+
+    Examples
+    --------
+    H(0) = 1 (a static load passes unchanged); the resonance of the pole at 31 rad/s
+    (4.9 Hz, ζ = 0.21) lifts |H| to about 1.54 at 5 Hz:
+
+    >>> import numpy as np
+    >>> from ridecomfort_mj.metrics import iso2631_5
+    >>> np.abs(iso2631_5.transfer_function([0.0, 5.0])).round(2)
+    array([1.  , 1.54])
+    """
     s = 2j * np.pi * np.asarray(f, dtype=float)
     w0, z0 = TRANSFER_ZERO
     h = 1.0 + 2.0 * z0 * s / w0 + (s / w0) ** 2
@@ -118,9 +139,38 @@ def transfer_function(f) -> np.ndarray:
 
 
 def spinal_response(a_z, fs: float) -> np.ndarray:
-    """The vertical spinal response A_z(t) [m/s²] of a seat-pad record (Formula 2).
+    """The vertical spinal response A_z(t) of a seat-pad record (Formula 2).
 
     The mean is removed first (module docstring, "Conditioning"); H is applied by FFT.
+
+    Parameters
+    ----------
+    a_z : array_like, shape (n,)
+        Seat-pad vertical acceleration [m/s²].
+    fs : float
+        Sampling rate [Hz].
+
+    Returns
+    -------
+    ndarray, shape (n,)
+        A_z(t) [m/s²].
+
+    Raises
+    ------
+    ParameterError
+        A record that is not 1-D with at least 2 samples, or a bad sampling rate.
+
+    Examples
+    --------
+    A 2 Hz sine of whole periods comes out scaled by |H(2 Hz)|:
+
+    >>> import numpy as np
+    >>> from ridecomfort_mj.metrics import iso2631_5
+    >>> fs = 256.0
+    >>> t = np.arange(int(10 * fs)) / fs
+    >>> response = iso2631_5.spinal_response(np.sin(2 * np.pi * 2.0 * t), fs)
+    >>> round(float(response.max()), 3), round(float(abs(iso2631_5.transfer_function(2.0))), 3)
+    (1.056, 1.056)
     """
     a = np.asarray(a_z, dtype=float)
     if a.ndim != 1 or a.size < 2:
@@ -134,7 +184,24 @@ def spinal_response(a_z, fs: float) -> np.ndarray:
 
 
 def response_peaks(response) -> np.ndarray:
-    """Positive peaks: the maximum between consecutive zero crossings (Clause 5.3)."""
+    """Positive peaks: the maximum between consecutive zero crossings (Clause 5.3).
+
+    Parameters
+    ----------
+    response : array_like, shape (n,)
+        Spinal response A_z(t) [m/s²].
+
+    Returns
+    -------
+    ndarray
+        One peak per positive excursion [m/s²], in time order.
+
+    Examples
+    --------
+    >>> from ridecomfort_mj.metrics import iso2631_5
+    >>> iso2631_5.response_peaks([0.0, 1.0, 3.0, 2.0, -1.0, -2.0, 0.5, 0.0])
+    array([3. , 0.5])
+    """
     x = np.asarray(response, dtype=float)
     pos = np.concatenate(([False], x > 0.0, [False]))
     edges = np.flatnonzero(np.diff(pos.astype(np.int8)))
@@ -143,7 +210,31 @@ def response_peaks(response) -> np.ndarray:
 
 
 def acceleration_dose(peaks) -> float:
-    """D_z = 1.07 (Σ A_i⁶)^(1/6) [m/s²] of the positive response peaks (Formula 3)."""
+    """D_z = 1.07 (Σ A_i⁶)^(1/6) of the positive response peaks (Formula 3).
+
+    Parameters
+    ----------
+    peaks : array_like
+        Positive response peaks A_i [m/s²].
+
+    Returns
+    -------
+    float
+        D_z [m/s²]; 0 without peaks.
+
+    Examples
+    --------
+    Annex C's worked example: five response peaks of 40 m/s², an 82 kg male, 20 years of
+    120 days from age 20, the daily exposure equal to the measurement: D_zd = 55.97 m/s²,
+    S_d = 1.62 MPa, R = 1.22, P = 0.37:
+
+    >>> from ridecomfort_mj.metrics import iso2631_5
+    >>> dose = iso2631_5.acceleration_dose([40.0] * 5)
+    >>> stress = iso2631_5.compressive_stress(iso2631_5.daily_dose(dose, 3600.0, 3600.0))
+    >>> risk = iso2631_5.risk_factor(stress)
+    >>> round(dose, 2)
+    55.97
+    """
     p = np.asarray(peaks, dtype=float)
     if p.size == 0:
         return 0.0
@@ -155,7 +246,35 @@ def acceleration_dose(peaks) -> float:
 
 
 def daily_dose(dose: float, exposure_duration: float, measured_duration: float) -> float:
-    """D_zd = D_z (t_d / t_m)^(1/6) [m/s²] (Formula 4); durations in one unit."""
+    """D_zd = D_z (t_d / t_m)^(1/6) (Formula 4).
+
+    Parameters
+    ----------
+    dose : float
+        D_z over the record [m/s²].
+    exposure_duration : float
+        Daily exposure t_d (same unit as `measured_duration`), > 0.
+    measured_duration : float
+        The record's duration t_m, > 0.
+
+    Returns
+    -------
+    float
+        D_zd [m/s²].
+
+    Raises
+    ------
+    ParameterError
+        A duration that is not positive.
+
+    Examples
+    --------
+    64 times the exposure doubles the dose (64^(1/6) = 2):
+
+    >>> from ridecomfort_mj.metrics import iso2631_5
+    >>> iso2631_5.daily_dose(1.0, 64.0, 1.0)
+    2.0
+    """
     if not (exposure_duration > 0 and measured_duration > 0):
         raise ParameterError(
             f"ISO 2631-5: durations must be positive (daily exposure {exposure_duration!r}, "
@@ -171,7 +290,33 @@ def _sex(sex: str) -> str:
 
 
 def compressive_stress(daily: float, sex: str = "male") -> float:
-    """S_d = m_z D_zd [MPa] (Annex C, Formula C.1): the daily compressive stress."""
+    """S_d = m_z D_zd (Annex C, Formula C.1): the daily compressive stress.
+
+    Parameters
+    ----------
+    daily : float
+        Daily dose D_zd [m/s²].
+    sex : {"male", "female"}
+        m_z = 0.029 (82 kg male) or 0.025 (64 kg female) MPa/(m/s²).
+
+    Returns
+    -------
+    float
+        S_d [MPa].
+
+    Examples
+    --------
+    Annex C's worked example: five response peaks of 40 m/s², an 82 kg male, 20 years of
+    120 days from age 20, the daily exposure equal to the measurement: D_zd = 55.97 m/s²,
+    S_d = 1.62 MPa, R = 1.22, P = 0.37:
+
+    >>> from ridecomfort_mj.metrics import iso2631_5
+    >>> dose = iso2631_5.acceleration_dose([40.0] * 5)
+    >>> stress = iso2631_5.compressive_stress(iso2631_5.daily_dose(dose, 3600.0, 3600.0))
+    >>> risk = iso2631_5.risk_factor(stress)
+    >>> round(stress, 2)
+    1.62
+    """
     return M_Z[_sex(sex)] * daily
 
 
@@ -185,11 +330,42 @@ def risk_factor(
 ) -> float:
     """R of Annex C, Formulae C.3-C.4 (year index i = 0 ... n-1; module docstring).
 
+    Parameters
+    ----------
+    stress : float
+        Daily compressive stress S_d [MPa].
+    start_age : float
+        Age b at the first year of exposure [years].
+    years : int
+        Years of exposure n, >= 1.
+    days_per_year : float
+        Exposure days a year N, in (0, 366].
+    sex : {"male", "female"}
+        Sets S_age and m_z.
+
+    Returns
+    -------
+    float
+        R [-].
+
     Raises
     ------
     ParameterError
         Years not a whole number >= 1, days per year outside (0, 366], or an age at which
         the ultimate strength no longer exceeds the static stress (the model ends there).
+
+    Examples
+    --------
+    Annex C's worked example: five response peaks of 40 m/s², an 82 kg male, 20 years of
+    120 days from age 20, the daily exposure equal to the measurement: D_zd = 55.97 m/s²,
+    S_d = 1.62 MPa, R = 1.22, P = 0.37:
+
+    >>> from ridecomfort_mj.metrics import iso2631_5
+    >>> dose = iso2631_5.acceleration_dose([40.0] * 5)
+    >>> stress = iso2631_5.compressive_stress(iso2631_5.daily_dose(dose, 3600.0, 3600.0))
+    >>> risk = iso2631_5.risk_factor(stress)
+    >>> round(risk, 2), round(iso2631_5.injury_probability(risk), 2), iso2631_5.risk_level(risk)
+    (1.22, 0.37, 'moderate')
     """
     sex = _sex(sex)
     if isinstance(years, bool) or int(years) != years or years < 1:
@@ -214,13 +390,56 @@ def risk_factor(
 
 
 def injury_probability(risk: float, sex: str = "male") -> float:
-    """P = 1 − exp(−(R/α)^β) (Annex C, Formula C.5, Table C.1), in 0-1."""
+    """P = 1 − exp(−(R/α)^β) (Annex C, Formula C.5, Table C.1).
+
+    Parameters
+    ----------
+    risk : float
+        Risk factor R [-].
+    sex : {"male", "female"}
+        Weibull (α, β) of Table C.1.
+
+    Returns
+    -------
+    float
+        Probability of a lumbar injury, 0-1.
+
+    Examples
+    --------
+    At R = α the Weibull probability is 1 − 1/e whatever β:
+
+    >>> from ridecomfort_mj.metrics import iso2631_5
+    >>> round(iso2631_5.injury_probability(1.613), 4)
+    0.6321
+    """
     alpha, beta = WEIBULL[_sex(sex)]
     return float(1.0 - math.exp(-((max(risk, 0.0) / alpha) ** beta)))
 
 
 def risk_level(risk: float, sex: str = "male") -> str:
-    """Where R lies among Table C.2's 10/50/90 % risk values: low, moderate, high, very high."""
+    """Where R lies among Table C.2's 10/50/90 % risk values.
+
+    Parameters
+    ----------
+    risk : float
+        Risk factor R [-].
+    sex : {"male", "female"}
+        Table C.2's column.
+
+    Returns
+    -------
+    str
+        ``"low"`` (below the 10 % value), ``"moderate"``, ``"high"`` or ``"very high"``
+        (at or above the 90 % value).
+
+    Examples
+    --------
+    Male values 0.72 / 1.42 / 2.17:
+
+    >>> from ridecomfort_mj.metrics import iso2631_5
+    >>> [iso2631_5.risk_level(r) for r in (0.5, 1.0, 2.0, 3.0)]
+    ['low', 'moderate', 'high', 'very high']
+    """
     r10, r50, r90 = RISK_LEVELS[_sex(sex)]
     if risk < r10:
         return "low"
@@ -316,8 +535,20 @@ def assess(
     start_age, years, days_per_year, sex
         The exposure history of Annex C (defaults: its worked example).
 
+    Returns
+    -------
+    SpinalDose
+        Doses [m/s²], stress [MPa], R, P and the peaks counted.
+
+    Raises
+    ------
+    ParameterError
+        A bad record, sampling rate, duration or exposure history.
+
     Examples
     --------
+    A 2 Hz sine for 10 s has one positive response peak per period:
+
     >>> import numpy as np
     >>> fs = 256.0
     >>> t = np.arange(int(10 * fs)) / fs
@@ -353,7 +584,22 @@ def assess(
 
 
 def assess_channels(channels: Mapping[str, np.ndarray], fs: float, **kwargs) -> dict | None:
-    """:func:`assess` of the ``az`` channel as JSON (None without ``az``)."""
+    """:func:`assess` of the ``az`` channel as JSON (None without ``az``).
+
+    Parameters
+    ----------
+    channels : mapping name -> ndarray
+        Seat-pad channels (``"az"`` [m/s²] is used).
+    fs : float
+        Sampling rate [Hz].
+    **kwargs
+        Passed to :func:`assess` (``exposure_duration`` required).
+
+    Returns
+    -------
+    dict or None
+        :meth:`SpinalDose.to_json`, or None if there is no ``az`` channel.
+    """
     if "az" not in channels:
         return None
     return assess(channels["az"], fs, **kwargs).to_json()
