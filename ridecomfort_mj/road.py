@@ -182,7 +182,35 @@ class RoadProfile:
 def flat(
     length: float, *, dx: float = 0.05, x_start: float = -10.0, track: float = DEFAULT_TRACK
 ) -> RoadProfile:
-    """A flat road, z = 0, from ``x_start`` over ``length`` [m]."""
+    """A flat road, z = 0, from `x_start` over `length`.
+
+    Parameters
+    ----------
+    length : float
+        Length [m], > 0.
+    dx : float
+        Grid spacing [m], > 0.
+    x_start : float
+        First point [m].
+    track : float
+        Distance between the two track centrelines [m].
+
+    Returns
+    -------
+    RoadProfile
+
+    Raises
+    ------
+    ParameterError
+        A length or spacing that is not positive.
+
+    Examples
+    --------
+    >>> from ridecomfort_mj import road
+    >>> r = road.flat(10.0)
+    >>> float(r.x[0]), float(r.x[-1]), float(abs(r.z_left).max())
+    (-10.0, 0.0, 0.0)
+    """
     _check_positive(length=length, dx=dx)
     x = x_start + np.arange(int(np.ceil(length / dx)) + 1) * dx
     z = np.zeros_like(x)
@@ -190,7 +218,28 @@ def flat(
 
 
 def iso8608_psd(n, road_class: str):
-    """ISO 8608 displacement PSD G_d(n) [m^3] of a class at spatial frequency n [cycles/m]."""
+    """ISO 8608 displacement PSD G_d(n) = G_d(n0) (n / n0)^-2 of a class.
+
+    Parameters
+    ----------
+    n : array_like
+        Spatial frequency [cycles/m].
+    road_class : str
+        ``"A"`` .. ``"H"``.
+
+    Returns
+    -------
+    ndarray
+        G_d(n) [m^3] (inf at n = 0).
+
+    Examples
+    --------
+    Class C: 256e-6 m^3 at n0 = 0.1 cycles/m, a hundred times less a decade higher:
+
+    >>> from ridecomfort_mj import road
+    >>> road.iso8608_psd([0.1, 1.0], "C")
+    array([2.56e-04, 2.56e-06])
+    """
     gd0 = class_gd0(road_class)
     n = np.asarray(n, float)
     with np.errstate(divide="ignore"):
@@ -205,12 +254,47 @@ def road_name(
     files: bool = False,
     error: type[ParameterError] = ParameterError,
 ) -> str:
-    """The canonical name of road `text` among `allowed` (names of :data:`ROADS`): an ISO
-    8608 class in upper case, ``"bump"``/``"flat"`` in lower case; with ``files=True`` a
-    path ending in ``.csv`` is returned as given (stripped).
+    """The canonical name of road `text` among `allowed` (names of :data:`ROADS`).
 
-    Anything else raises `error` (a :class:`ParameterError`) in one line naming `what`
-    (the option or field), the bad value, the allowed names and the closest of them."""
+    An ISO 8608 class comes back in upper case, ``"bump"``/``"flat"`` in lower case; with
+    ``files=True`` a path ending in ``.csv`` is returned as given (stripped).
+
+    Parameters
+    ----------
+    text : str
+        What the user wrote.
+    allowed : sequence of str
+        The names accepted here (default :data:`STUDY_ROADS`).
+    what : str
+        The option or field named in the error.
+    files : bool
+        Accept a ``.csv`` path.
+    error : type
+        The exception raised (a :class:`ParameterError` subclass).
+
+    Returns
+    -------
+    str
+        The canonical name (or the path).
+
+    Raises
+    ------
+    ParameterError
+        Anything else, in one line naming `what`, the bad value, the allowed names and the
+        closest of them.
+
+    Examples
+    --------
+    >>> from ridecomfort_mj import road
+    >>> road.road_name(" c "), road.road_name("Bump")
+    ('C', 'bump')
+    >>> from ridecomfort_mj.errors import ParameterError
+    >>> try:
+    ...     road.road_name("bmp", what="--road")
+    ... except ParameterError as exc:
+    ...     print(exc)
+    --road must be one of A, B, C, D, E, F, G, H, bump, got 'bmp' (did you mean 'bump'?)
+    """
     key = str(text).strip()
     name = key.upper() if key.upper() in ISO8608_CLASS_GD0 else key.lower()
     if name in allowed:
@@ -228,8 +312,31 @@ def road_names(
     what: str = "roads",
     error: type[ParameterError] = ParameterError,
 ) -> tuple[str, ...]:
-    """The canonical names of the comma-separated roads in `text` (see :func:`road_name`);
-    an empty list is an error too."""
+    """The canonical names of the comma-separated roads in `text` (see :func:`road_name`).
+
+    Parameters
+    ----------
+    text : str
+        Comma-separated road names.
+    allowed, what, error
+        As :func:`road_name`.
+
+    Returns
+    -------
+    tuple of str
+        The canonical names, in order.
+
+    Raises
+    ------
+    ParameterError
+        A bad name, or an empty list.
+
+    Examples
+    --------
+    >>> from ridecomfort_mj import road
+    >>> road.road_names("A, c,bump")
+    ('A', 'C', 'bump')
+    """
     names = tuple(
         road_name(r, allowed, what=what, error=error) for r in str(text).split(",") if r.strip()
     )
@@ -239,12 +346,55 @@ def road_names(
 
 
 def class_gd0(road_class: str) -> float:
-    """G_d(n0) [m^3] of an ISO 8608 class (geometric mean, see module docstring)."""
+    """G_d(n0) of an ISO 8608 class (the geometric mean of its band, Table 1).
+
+    Parameters
+    ----------
+    road_class : str
+        ``"A"`` .. ``"H"`` (any case).
+
+    Returns
+    -------
+    float
+        G_d(n0) [m^3].
+
+    Raises
+    ------
+    ParameterError
+        Not an ISO 8608 class.
+
+    Examples
+    --------
+    Each class is 4 times the one before (ISO 8608 Table 1):
+
+    >>> from ridecomfort_mj import road
+    >>> road.class_gd0("A"), road.class_gd0("b")
+    (1.6e-05, 6.4e-05)
+    """
     return ISO8608_CLASS_GD0[road_name(road_class, ISO8608_CLASSES, what="ISO 8608 road class")]
 
 
 def classify(gd0: float) -> str:
-    """ISO 8608 class whose band [mean/2, 2 mean) contains G_d(n0) = gd0 [m^3]."""
+    """ISO 8608 class whose band [mean/2, 2 mean) contains G_d(n0) = `gd0`.
+
+    Parameters
+    ----------
+    gd0 : float
+        G_d(n0) [m^3].
+
+    Returns
+    -------
+    str
+        ``"A"`` .. ``"H"`` (``"H"`` for anything above G's band).
+
+    Examples
+    --------
+    Class C's band is [128e-6, 512e-6) m^3:
+
+    >>> from ridecomfort_mj import road
+    >>> road.classify(300e-6), road.classify(600e-6)
+    ('C', 'D')
+    """
     for key, mean in ISO8608_CLASS_GD0.items():
         if gd0 < 2.0 * mean:
             return key
@@ -256,8 +406,28 @@ COHERENCE_MODELS = ("independent", "isotropic")
 
 
 def isotropic_coherence(n, track: float) -> np.ndarray:
-    """γ(n) = 2π n B K1(2π n B) [-]: normalised cross-spectrum of two parallel tracks
-    `track` = B [m] apart on an isotropic w = 2 surface (Kamash & Robson 1978); n in cycles/m."""
+    """γ(n) = 2π n B K1(2π n B): normalised cross-spectrum of two parallel tracks.
+
+    The tracks are `track` = B apart on an isotropic w = 2 surface (Kamash & Robson 1978).
+
+    Parameters
+    ----------
+    n : array_like
+        Spatial frequency [cycles/m].
+    track : float
+        Distance B between the tracks [m].
+
+    Returns
+    -------
+    ndarray
+        γ [-], 1 at n = 0, falling to 0 for wavelengths much shorter than B.
+
+    Examples
+    --------
+    >>> from ridecomfort_mj import road
+    >>> road.isotropic_coherence([0.0, 0.1, 1.0], 1.615).round(3)
+    array([1.   , 0.596, 0.   ])
+    """
     x = 2.0 * np.pi * np.abs(np.asarray(n, dtype=float)) * track
     with np.errstate(invalid="ignore"):
         g = x * special.k1(np.where(x > 0, x, 1.0))
@@ -304,12 +474,34 @@ def iso8608(
         Band of the synthesis [cycles/m]; ``n_max`` defaults to the grid's Nyquist
         frequency ``1 / (2 dx)``. assumed n_min = 0.01 (wavelength 100 m, just below the
         ISO band's 0.011).
+    track : float
+        Distance between the two track centrelines [m].
     coherence : {"independent", "isotropic"}
         Left/right model. ``"isotropic"``: the right track's harmonic k is
         ``γ_k e^{iφ_L,k} + sqrt(1 - γ_k²) e^{iφ_R,k}`` times the amplitude, with γ from
         :func:`isotropic_coherence`; the PSD of each track is unchanged, their cross-
         spectrum is γ G_d. The left track and the random draws are those of
         ``"independent"`` (same seed, same left track).
+
+    Returns
+    -------
+    RoadProfile
+
+    Raises
+    ------
+    ParameterError
+        An unknown class or coherence model, a length, spacing or band that is not
+        positive, a negative lead-in or fade, a seed that is not an integer.
+
+    Examples
+    --------
+    The PSD of a synthesised class C road, fitted over the ISO band, lands in class C:
+
+    >>> from ridecomfort_mj import road
+    >>> r = road.iso8608("C", 400.0, seed=1)
+    >>> n, g = road.psd_welch(r, nperseg=1024)
+    >>> road.classify(road.fit_gd0(n, g))
+    'C'
     """
     if coherence not in COHERENCE_MODELS:
         raise ParameterError(
@@ -368,6 +560,28 @@ def bump(
     ``position <= x <= position + bump_length``. The default, 0.10 m over 0.5 m (a sharp
     speed-bump-like obstacle, assumed), makes the tyres lose contact at 25 m/s
     (checked in tests/test_vehicle.py), as Sec. 5.7 requires.
+
+    Parameters
+    ----------
+    length : float
+        Length of the road [m].
+    height, bump_length, position : float
+        The bump's height, length and start [m].
+    dx, x_start, track : float
+        Grid spacing, first point and track width [m].
+
+    Returns
+    -------
+    RoadProfile
+
+    Examples
+    --------
+    The crest, half-way along the bump, is the full height:
+
+    >>> from ridecomfort_mj import road
+    >>> b = road.bump()
+    >>> round(float(b.height(20.25, 0.0)), 6), round(float(b.z_left.max()), 6)
+    (0.1, 0.1)
     """
     _check_positive(length=length, height=height, bump_length=bump_length, dx=dx)
     x = x_start + np.arange(int(np.ceil(length / dx)) + 1) * dx
@@ -390,6 +604,26 @@ def from_csv(
     An optional first header line (non-numeric) is skipped; ``#`` starts a comment.
     ``x`` must be strictly increasing. The profile is resampled on a uniform grid of
     spacing ``dx`` (default: the median spacing of the file).
+
+    Parameters
+    ----------
+    path : path
+        The CSV file (a regular file of bounded size).
+    track : float
+        Distance between the two track centrelines [m].
+    dx : float, optional
+        Spacing of the resampled grid [m].
+
+    Returns
+    -------
+    RoadProfile
+
+    Raises
+    ------
+    ParameterError
+        A row that is not three finite numbers (naming the file and line), fewer than two
+        rows, an x that does not increase, or a grid of more than
+        :data:`MAX_PROFILE_POINTS` points.
     """
     path = os.fspath(path)
     rows: list[list[float]] = []
@@ -447,8 +681,40 @@ def from_csv(
 
 
 def make(spec: str, length: float, *, seed: int = 0, **kwargs) -> RoadProfile:
-    """Road from a name of :data:`ROADS` (``"A"``..``"H"`` ISO 8608, ``"bump"``,
-    ``"flat"``) or a path to a ``.csv`` file. Errors name the allowed choices."""
+    """Road from a name of :data:`ROADS` or a path to a ``.csv`` file.
+
+    Parameters
+    ----------
+    spec : str
+        ``"A"``..``"H"`` (ISO 8608), ``"bump"``, ``"flat"`` or ``FILE.csv``.
+    length : float
+        Length [m] (the bump's road is at least 30 m).
+    seed : int
+        Seed of an ISO 8608 road.
+    **kwargs
+        Passed to :func:`iso8608`, :func:`bump`, :func:`flat` or :func:`from_csv`.
+
+    Returns
+    -------
+    RoadProfile
+
+    Raises
+    ------
+    ParameterError
+        An unknown name; the message lists the allowed choices.
+
+    Examples
+    --------
+    >>> from ridecomfort_mj import road
+    >>> road.make("bump", 10.0).name
+    'bump 0.1 m high, 0.5 m long at x = 20 m'
+    >>> from ridecomfort_mj.errors import ParameterError
+    >>> try:
+    ...     road.make("Q", 10.0)
+    ... except ParameterError as exc:
+    ...     print(exc)
+    road must be one of A, B, C, D, E, F, G, H, bump, flat or a FILE.csv with columns ...
+    """
     key = road_name(spec, tuple(ROADS), files=True)
     if key in ISO8608_CLASS_GD0:
         return iso8608(key, length, seed=seed, **kwargs)
@@ -460,7 +726,24 @@ def make(spec: str, length: float, *, seed: int = 0, **kwargs) -> RoadProfile:
 
 
 def psd_welch(road: RoadProfile, *, side: str = "left", nperseg: int = 4096):
-    """One-sided displacement PSD of a track by Welch's method: (n [cycles/m], G_d [m^3])."""
+    """One-sided displacement PSD of a track by Welch's method.
+
+    Parameters
+    ----------
+    road : RoadProfile
+        The road.
+    side : {"left", "right"}
+        The track.
+    nperseg : int
+        Welch segment length [points].
+
+    Returns
+    -------
+    n : ndarray
+        Spatial frequency [cycles/m].
+    G_d : ndarray
+        PSD [m^3].
+    """
     from scipy.signal import welch
 
     z = road.z_left if side == "left" else road.z_right
@@ -470,7 +753,20 @@ def psd_welch(road: RoadProfile, *, side: str = "left", nperseg: int = 4096):
 
 
 def fit_gd0(n, gd):
-    """Least-squares fit of G_d(n0) in log space with w = 2 over the ISO band [m^3]."""
+    """Least-squares fit of G_d(n0) in log space with w = 2 over the ISO band.
+
+    Parameters
+    ----------
+    n : array_like
+        Spatial frequency [cycles/m].
+    gd : array_like
+        PSD at `n` [m^3].
+
+    Returns
+    -------
+    float
+        G_d(n0) [m^3] (see :func:`iso8608` for an example).
+    """
     n = np.asarray(n)
     sel = (n >= ISO8608_BAND[0]) & (n <= ISO8608_BAND[1])
     return float(np.exp(np.mean(np.log(gd[sel] * (n[sel] / N0) ** WAVINESS))))
@@ -494,6 +790,23 @@ def add_heightfield(
     ``max_cols`` columns; its base reaches down to ``ground`` [m] (the scene's visual
     ground plane). The element names are ``<name>`` (hfield asset) and ``<name>_geom``.
     Call before ``spec.compile()``.
+
+    Parameters
+    ----------
+    spec : mujoco.MjSpec
+        The model being built (changed in place).
+    road : RoadProfile
+        The road drawn.
+    x_range : (float, float), optional
+        Extent along x [m].
+    half_width : float
+        Lateral half-width [m].
+    max_cols, nrow : int
+        Grid size of the height field.
+    name : str
+        Element name prefix.
+    ground : float
+        Height of the visual ground plane [m].
     """
     import mujoco
 
