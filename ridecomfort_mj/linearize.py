@@ -62,14 +62,50 @@ class Linearization:
 
 
 def state_names(model: mujoco.MjModel) -> list[str]:
-    """``q:<joint>`` then ``v:<joint>`` for every DOF (the linearization's states)."""
+    """``q:<joint>`` then ``v:<joint>`` for every DOF (the linearization's states).
+
+    Parameters
+    ----------
+    model : mujoco.MjModel
+        A model with nq == nv.
+
+    Returns
+    -------
+    list of str
+        2 nv names.
+
+    Examples
+    --------
+    >>> import mujoco
+    >>> import numpy as np
+    >>> from ridecomfort_mj import linearize
+    >>> model = mujoco.MjModel.from_xml_string(
+    ...     '<mujoco><option gravity="0 0 0" timestep="0.001"/><worldbody><body>'
+    ...     '<joint name="z" type="slide" axis="0 0 1" stiffness="100" damping="2"/>'
+    ...     '<geom type="sphere" size="0.1" mass="1"/></body></worldbody>'
+    ...     '<actuator><motor name="force" joint="z"/></actuator>'
+    ...     '<sensor><jointpos name="z_pos" joint="z"/></sensor></mujoco>')
+    >>> linearize.state_names(model), linearize.sensor_names(model)
+    (['q:z', 'v:z'], ['z_pos'])
+    """
     names = [f"q:{model.joint(model.dof_jntid[i]).name}" for i in range(model.nv)]
     names += [f"v:{model.joint(model.dof_jntid[i]).name}" for i in range(model.nv)]
     return names
 
 
 def sensor_names(model: mujoco.MjModel) -> list[str]:
-    """One name per sensordata entry: ``name`` for scalar sensors, ``name_x|y|z`` for 3-D."""
+    """One name per sensordata entry: ``name`` for scalar sensors, ``name_x|y|z`` for 3-D.
+
+    Parameters
+    ----------
+    model : mujoco.MjModel
+        The model.
+
+    Returns
+    -------
+    list of str
+        ``model.nsensordata`` names (see :func:`state_names` for an example).
+    """
     out = []
     for i in range(model.nsensor):
         s = model.sensor(i)
@@ -133,6 +169,7 @@ def linearize_continuous(
     Parameters
     ----------
     model : MjModel
+        A model with nq == nv and no actuator activations.
     qpos : (nq,) array
         Linearization point (e.g. the static equilibrium). ``qvel`` and ``ctrl`` default to 0.
     inputs : list of str, optional
@@ -147,6 +184,29 @@ def linearize_continuous(
     -------
     Linearization
         ``sys`` with dt = 0, states ``q:<joint>`` / ``v:<joint>``.
+
+    Raises
+    ------
+    ParameterError
+        nq != nv, actuator activations, or a point of the wrong shape.
+
+    Examples
+    --------
+    A 1 kg mass on a 100 N/m spring with 2 N s/m damping (ω_n = 10 rad/s, ζ = 0.1),
+    driven by a force:
+
+    >>> import mujoco
+    >>> import numpy as np
+    >>> from ridecomfort_mj import linearize
+    >>> model = mujoco.MjModel.from_xml_string(
+    ...     '<mujoco><option gravity="0 0 0" timestep="0.001"/><worldbody><body>'
+    ...     '<joint name="z" type="slide" axis="0 0 1" stiffness="100" damping="2"/>'
+    ...     '<geom type="sphere" size="0.1" mass="1"/></body></worldbody>'
+    ...     '<actuator><motor name="force" joint="z"/></actuator>'
+    ...     '<sensor><jointpos name="z_pos" joint="z"/></sensor></mujoco>')
+    >>> lin = linearize.linearize_continuous(model, np.zeros(1))
+    >>> lin.A.round(6).tolist(), lin.B.round(6).tolist()
+    ([[0.0, 1.0], [-100.0, -2.0]], [[0.0], [1.0]])
     """
     qpos, qvel, ctrl, inputs, uidx, snames, yidx = _point_and_signals(
         model, qpos, qvel, ctrl, inputs, outputs
@@ -202,10 +262,52 @@ def linearize_discrete(
     """Discrete-time linearization at the model timestep by :func:`mujoco.mjd_transitionFD`.
 
     States are ``[qpos - qpos*, qvel]`` (tangent space; equal to the position difference
-    for hinge/slide joints). Returns ``sys`` with ``dt = model.opt.timestep``.
-    ``mjd_transitionFD`` refuses the RK4 integrator (the passenger's): for RK4 models the
-    same central differencing of one ``mj_step`` is done by
-    :func:`ridecomfort_mj.control.transition_fd`.
+    for hinge/slide joints). ``mjd_transitionFD`` refuses the RK4 integrator (the
+    passenger's): for RK4 models the same central differencing of one ``mj_step`` is done
+    by :func:`transition_fd`.
+
+    Parameters
+    ----------
+    model : mujoco.MjModel
+        A model with nq == nv.
+    qpos : (nq,) array
+        Linearization point; ``qvel`` and ``ctrl`` default to 0.
+    inputs : list of str, optional
+        Actuator names forming u (default: all).
+    outputs : list of str, optional
+        Sensor entries forming y (default: all).
+    eps : float
+        Finite-difference step.
+    centered : bool
+        Central (True) or forward differences.
+
+    Returns
+    -------
+    Linearization
+        ``sys`` with ``dt = model.opt.timestep``.
+
+    Examples
+    --------
+    A 1 kg mass on a 100 N/m spring with 2 N s/m damping (ω_n = 10 rad/s, ζ = 0.1),
+    driven by a force:
+
+    >>> import mujoco
+    >>> import numpy as np
+    >>> from ridecomfort_mj import linearize
+    >>> model = mujoco.MjModel.from_xml_string(
+    ...     '<mujoco><option gravity="0 0 0" timestep="0.001"/><worldbody><body>'
+    ...     '<joint name="z" type="slide" axis="0 0 1" stiffness="100" damping="2"/>'
+    ...     '<geom type="sphere" size="0.1" mass="1"/></body></worldbody>'
+    ...     '<actuator><motor name="force" joint="z"/></actuator>'
+    ...     '<sensor><jointpos name="z_pos" joint="z"/></sensor></mujoco>')
+
+    Its static gain, 1 / k = 0.01 m/N, and its gain at resonance, 1 / (c ω_n) = 0.05 m/N,
+    are those of the continuous model:
+
+    >>> lin = linearize.linearize_discrete(model, np.zeros(1))
+    >>> f = [0.0, 10.0 / (2 * np.pi)]
+    >>> lin.dt, np.abs(linearize.frequency_response(lin, f, "z_pos", "force")).round(4).tolist()
+    (0.001, [0.01, 0.05])
     """
     if model.opt.integrator == mujoco.mjtIntegrator.mjINT_RK4:
         L = transition_fd(model, qpos, qvel=qvel, ctrl=ctrl, inputs=inputs, eps=eps)
@@ -262,7 +364,49 @@ def linearize_discrete(
 def frequency_response(
     lin: Linearization, freqs_hz: np.ndarray, output: str, input: str
 ) -> np.ndarray:
-    """Complex frequency response of one output to one input at `freqs_hz` [Hz]."""
+    """Complex frequency response of one output to one input at `freqs_hz`.
+
+    H(s) = C (s I − A)⁻¹ B + D with s = j 2π f for a continuous model, z = e^(j 2π f dt) for
+    a discrete one.
+
+    Parameters
+    ----------
+    lin : Linearization
+        The linear model.
+    freqs_hz : array_like
+        Frequencies [Hz].
+    output : str
+        Output name (of ``lin.output_names``).
+    input : str
+        Input name (of ``lin.input_names``).
+
+    Returns
+    -------
+    ndarray of complex
+        H [output unit / input unit], shape of `freqs_hz`.
+
+    Examples
+    --------
+    A 1 kg mass on a 100 N/m spring with 2 N s/m damping (ω_n = 10 rad/s, ζ = 0.1),
+    driven by a force:
+
+    >>> import mujoco
+    >>> import numpy as np
+    >>> from ridecomfort_mj import linearize
+    >>> model = mujoco.MjModel.from_xml_string(
+    ...     '<mujoco><option gravity="0 0 0" timestep="0.001"/><worldbody><body>'
+    ...     '<joint name="z" type="slide" axis="0 0 1" stiffness="100" damping="2"/>'
+    ...     '<geom type="sphere" size="0.1" mass="1"/></body></worldbody>'
+    ...     '<actuator><motor name="force" joint="z"/></actuator>'
+    ...     '<sensor><jointpos name="z_pos" joint="z"/></sensor></mujoco>')
+
+    Static gain 1 / k = 0.01 m/N; at ω_n the gain is 1 / (c ω_n) = 0.05 m/N:
+
+    >>> lin = linearize.linearize_continuous(model, np.zeros(1))
+    >>> h = linearize.frequency_response(lin, [0.0, 10.0 / (2 * np.pi)], "z_pos", "force")
+    >>> np.abs(h).round(4).tolist()
+    [0.01, 0.05]
+    """
     i = lin.output_names.index(output)
     j = lin.input_names.index(input)
     A, B, C, D = lin.A, lin.B[:, [j]], lin.C[[i]], lin.D[i, j]
@@ -292,6 +436,32 @@ def rk4_discretization(A: np.ndarray, B: np.ndarray, h: float) -> tuple[np.ndarr
 
     ``Φ = I + hA + (hA)²/2 + (hA)³/6 + (hA)⁴/24``,
     ``Γ = h (I + hA/2 + (hA)²/6 + (hA)³/24) B``.
+
+    Parameters
+    ----------
+    A : (n, n) array
+        State matrix [1/s].
+    B : (n, m) array
+        Input matrix.
+    h : float
+        Step [s].
+
+    Returns
+    -------
+    Phi : (n, n) ndarray
+        State transition over one step.
+    Gamma : (n, m) ndarray
+        Input matrix over one step.
+
+    Examples
+    --------
+    RK4 is exact for a double integrator (A² = 0): Φ = [[1, h], [0, 1]], Γ = [h²/2, h]:
+
+    >>> import numpy as np
+    >>> from ridecomfort_mj import linearize
+    >>> Phi, Gamma = linearize.rk4_discretization([[0.0, 1.0], [0.0, 0.0]], [[0.0], [1.0]], 0.1)
+    >>> Phi.round(12).tolist(), Gamma.round(12).tolist()
+    ([[1.0, 0.1], [0.0, 1.0]], [[0.005], [0.1]])
     """
     A = np.asarray(A, float)
     n = A.shape[0]
@@ -320,10 +490,51 @@ def transition_fd(
     actuators' ctrl held over the step. Outputs are all sensors at the step's start state
     (C, D from the continuous differencing: sensors are evaluated before integration).
 
+    Parameters
+    ----------
+    model : mujoco.MjModel
+        A model with nq == nv.
+    qpos : (nq,) array
+        Linearization point; ``qvel`` and ``ctrl`` default to 0.
+    inputs : sequence of str, optional
+        Actuator names forming u (default: all).
+    eps : float
+        Finite-difference step [m, rad, m/s, rad/s, N].
+
     Returns
     -------
     Linearization
         ``sys`` with ``dt = model.opt.timestep``.
+
+    Raises
+    ------
+    ControlDesignError
+        nq != nv.
+
+    Examples
+    --------
+    A 1 kg mass on a 100 N/m spring with 2 N s/m damping (ω_n = 10 rad/s, ζ = 0.1),
+    driven by a force:
+
+    >>> import mujoco
+    >>> import numpy as np
+    >>> from ridecomfort_mj import linearize
+    >>> model = mujoco.MjModel.from_xml_string(
+    ...     '<mujoco><option gravity="0 0 0" timestep="0.001"/><worldbody><body>'
+    ...     '<joint name="z" type="slide" axis="0 0 1" stiffness="100" damping="2"/>'
+    ...     '<geom type="sphere" size="0.1" mass="1"/></body></worldbody>'
+    ...     '<actuator><motor name="force" joint="z"/></actuator>'
+    ...     '<sensor><jointpos name="z_pos" joint="z"/></sensor></mujoco>')
+
+    With MuJoCo's RK4 integrator one step of the (linear) model is the RK4 step of its
+    continuous linearization:
+
+    >>> model.opt.integrator = mujoco.mjtIntegrator.mjINT_RK4
+    >>> step = linearize.transition_fd(model, np.zeros(1))
+    >>> cont = linearize.linearize_continuous(model, np.zeros(1))
+    >>> Phi, Gamma = linearize.rk4_discretization(cont.A, cont.B, model.opt.timestep)
+    >>> bool(np.allclose(step.A, Phi, atol=1e-9) and np.allclose(step.B, Gamma, atol=1e-9))
+    True
     """
     qpos = np.asarray(qpos, float)
     qvel = np.zeros(model.nv) if qvel is None else np.asarray(qvel, float)
