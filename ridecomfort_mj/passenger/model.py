@@ -53,15 +53,58 @@ DEFAULT_NECK_READING = NECK_READINGS[0]
 
 
 def passenger_dof_joints() -> list[str]:
-    """The 25 passenger DOF joints: the cushion, then each disc's axial, shear, rotary."""
+    """The 25 passenger DOF joints: the cushion, then each disc's axial, shear, rotary.
+
+    Returns
+    -------
+    list of str
+        Joint names (unprefixed), in the model's DOF order.
+
+    Examples
+    --------
+    One cushion DOF and eight discs of three DOF each:
+
+    >>> from ridecomfort_mj.passenger import model
+    >>> joints = model.passenger_dof_joints()
+    >>> len(joints), joints[:3]
+    (25, ['seat_cushion', 'disc_PelvisSeat_axial', 'disc_PelvisSeat_shear'])
+    """
     return ["seat_cushion"] + [f"disc_{d}_{k}" for d in DISCS for k in DISC_DIRECTIONS]
 
 
 def dof_addresses(model: mujoco.MjModel, joints) -> np.ndarray:
+    """DOF addresses (``dofadr``) of `joints` in `model`.
+
+    Parameters
+    ----------
+    model : mujoco.MjModel
+        The model.
+    joints : iterable of str
+        Joint names (prefixed in a scene).
+
+    Returns
+    -------
+    ndarray of int
+        One address into qvel / qacc per joint.
+    """
     return np.array([model.joint(j).dofadr[0] for j in joints])
 
 
 def qpos_addresses(model: mujoco.MjModel, joints) -> np.ndarray:
+    """Position addresses (``qposadr``) of `joints` in `model`.
+
+    Parameters
+    ----------
+    model : mujoco.MjModel
+        The model.
+    joints : iterable of str
+        Joint names (prefixed in a scene).
+
+    Returns
+    -------
+    ndarray of int
+        One address into qpos per joint.
+    """
     return np.array([model.joint(j).qposadr[0] for j in joints])
 
 
@@ -136,7 +179,20 @@ class PassengerModel:
 
 
 def rest_length(model, actuator: str) -> float:  # (prefixed name in a scene)
-    """Rest length (or preload) encoded in a unilateral actuator's bias: b0 / -b1."""
+    """Rest length (or preload) encoded in a unilateral actuator's bias: b0 / -b1.
+
+    Parameters
+    ----------
+    model : mujoco.MjModel
+        The model.
+    actuator : str
+        Actuator name (prefixed in a scene).
+
+    Returns
+    -------
+    float
+        Rest length [m] (of a tendon or slide the actuator acts on).
+    """
     b = model.actuator(actuator).biasprm
     return float(b[0] / -b[1])
 
@@ -144,7 +200,24 @@ def rest_length(model, actuator: str) -> float:  # (prefixed name in a scene)
 def element_deflections(
     model: mujoco.MjModel, data: mujoco.MjData, *, prefix: str = ""
 ) -> dict[str, float]:
-    """Current deflection of every element by name [m, rad] (signs as in docs/passenger.md)."""
+    """Current deflection of every element by name (signs as in docs/passenger.md).
+
+    Parameters
+    ----------
+    model : mujoco.MjModel
+        The passenger model, or a scene holding it.
+    data : mujoco.MjData
+        Its state (after ``mj_forward`` or ``mj_kinematics``).
+    prefix : str
+        The passenger's name prefix in a scene.
+
+    Returns
+    -------
+    dict name -> float
+        The 24 disc deflections ``<disc>_<direction>`` (joint position minus its spring
+        reference) [m, rad], ``cushion``, ``backrest_lumbar``, ``backrest_thorax``
+        (compression) [m] and each muscle's stretch [m].
+    """
     P = prefix
     q = {}
     for d in DISCS:
@@ -166,7 +239,22 @@ def element_deflections(
 
 
 def static_readout(model, data):
-    """(deflections, unilateral forces) of the current state, by element name."""
+    """Deflections and unilateral forces of the current state, by element name.
+
+    Parameters
+    ----------
+    model : mujoco.MjModel
+        The passenger model (unprefixed names).
+    data : mujoco.MjData
+        Its state.
+
+    Returns
+    -------
+    deflections : dict name -> float
+        As :func:`element_deflections` [m, rad].
+    forces : dict name -> float
+        Muscle tensions and seat contact pushes, positive when acting [N].
+    """
     q0 = element_deflections(model, data)
     forces = {}
     for mname in MUSCLES:
@@ -178,7 +266,21 @@ def static_readout(model, data):
 
 
 def fastest_eigenvalue(model: mujoco.MjModel, qpos: np.ndarray) -> float:
-    """Largest |λ| [1/s] of the passenger's linearized dynamics about `qpos`."""
+    """Largest |λ| of the passenger's linearized dynamics about `qpos`.
+
+    Parameters
+    ----------
+    model : mujoco.MjModel
+        The passenger model (nq == nv).
+    qpos : (nq,) array
+        Linearization point (the equilibrium).
+
+    Returns
+    -------
+    float
+        max |λ(A)| [1/s]; RK4 is stable for h |λ| below
+        :data:`~ridecomfort_mj.simcheck.RK4_STABILITY_LIMIT`.
+    """
     L = linearize_continuous(model, qpos, inputs=[])
     return float(np.abs(np.linalg.eigvals(L.A)).max())
 
@@ -283,7 +385,7 @@ class DiscKinematics:
 
 
 def interface_deflection(gap, gap_ref, e_a, e_s) -> tuple[np.ndarray, np.ndarray]:
-    """Axial and shear deflection [m] from the vector between a disc's interface points.
+    """Axial and shear deflection from the vector between a disc's interface points.
 
     Spec Eq. 6-8 and 18: the deflection is the time integral of the relative velocity of
     the bottom body's interface point minus the top body's, resolved along e_a and e_s,
@@ -300,6 +402,22 @@ def interface_deflection(gap, gap_ref, e_a, e_s) -> tuple[np.ndarray, np.ndarray
         The same at the stress-free configuration [m].
     e_a, e_s : (3,) arrays
         Axial and shear unit vectors in the bottom body's frame.
+
+    Returns
+    -------
+    q_a, q_s : ndarray or float
+        Axial and shear deflection [m], compression positive.
+
+    Examples
+    --------
+    With e_a pointing down (from the bottom point towards the top body's CG) a top point
+    that comes 1 mm closer to the bottom one compresses the disc by 1 mm:
+
+    >>> from ridecomfort_mj.passenger import model
+    >>> q_a, q_s = model.interface_deflection(
+    ...     [0.0, 0.0, -0.001], [0.0, 0.0, 0.0], e_a=[0.0, 0.0, -1.0], e_s=[1.0, 0.0, 0.0])
+    >>> float(q_a), float(q_s)
+    (0.001, 0.0)
     """
     d = np.asarray(gap, float) - np.asarray(gap_ref, float)
     return d @ np.asarray(e_a, float), d @ np.asarray(e_s, float)
@@ -357,9 +475,29 @@ def interface_deflections(
 def interface_deflections_world(
     model: mujoco.MjModel, data: mujoco.MjData, *, disc: str = "Neck", prefix: str = ""
 ) -> dict[str, float]:
-    """The same reading as :func:`interface_deflections` from the current world positions
-    of the two interface points and the two bodies' orientations (``data`` after
-    ``mj_kinematics``): the spec's definition, independent of the chain's coordinates."""
+    """The reading of :func:`interface_deflections` from the current world positions.
+
+    It uses the two interface points' world positions and the two bodies' orientations
+    (``data`` after ``mj_kinematics``): the spec's definition, independent of the chain's
+    coordinates.
+
+    Parameters
+    ----------
+    model : mujoco.MjModel
+        The passenger model, or a scene holding it with names prefixed `prefix`.
+    data : mujoco.MjData
+        Its state after ``mj_kinematics``.
+    disc : str
+        Disc name (:data:`DISCS`), default the neck.
+    prefix : str
+        The passenger's name prefix in a scene.
+
+    Returns
+    -------
+    dict
+        ``<disc>_axial``, ``<disc>_shear`` [m] and ``<disc>_rotary`` [rad] from the
+        stress-free configuration.
+    """
     kin = DiscKinematics.from_model(model, disc, prefix=prefix)
     P = prefix
     sb, st = data.site(f"{P}disc_{disc}_bottom"), data.site(f"{P}disc_{disc}_top")
