@@ -65,6 +65,24 @@ def build_spec(
 
     All parameters are written in by MjSpec edits, so the result reflects ``params``
     and ``seats`` whatever the XML holds. ``road`` adds a visual height field.
+
+    Parameters
+    ----------
+    params : VehicleParameters, optional
+        Table 13 (default :class:`VehicleParameters()`).
+    seats : SeatTrackPositions, optional
+        Seat-track sites in the chassis frame [m] (default the four seats of Table 13).
+    scene : bool
+        With floor, light and cameras (``scene.xml``) or the car alone.
+    road : RoadProfile, optional
+        Drawn as a visual height field (no collision).
+    road_x_range : (float, float), optional
+        Extent of that height field along x [m].
+
+    Returns
+    -------
+    mujoco.MjSpec
+        Not compiled; :func:`load_model` compiles it.
     """
     p = VehicleParameters() if params is None else params
     st = SeatTrackPositions() if seats is None else seats
@@ -138,8 +156,33 @@ def load_model(
 ) -> mujoco.MjModel:
     """Compiled car model (see :func:`build_spec`).
 
-    ``timestep`` [s] overrides the XML's 1 ms; ``integrator`` (one of :data:`INTEGRATORS`)
-    its implicitfast (docs/speed.md: timestep convergence).
+    Parameters
+    ----------
+    params, seats, scene, road
+        As :func:`build_spec`.
+    timestep : float, optional
+        Overrides the XML's 1 ms [s].
+    integrator : str, optional
+        One of :data:`INTEGRATORS`, overriding the XML's implicitfast (docs/speed.md:
+        timestep convergence).
+
+    Returns
+    -------
+    mujoco.MjModel
+
+    Raises
+    ------
+    ParameterError
+        An unknown integrator or a timestep that is not positive.
+
+    Examples
+    --------
+    A free chassis (7 qpos, 6 DOF), four suspensions, four spins and two steer hinges:
+
+    >>> from ridecomfort_mj.vehicle import car
+    >>> model = car.load_model(scene=False)
+    >>> model.nq, model.nv, model.opt.timestep
+    (17, 16, 0.001)
     """
     spec = build_spec(params, seats, scene=scene, road=road)
     if timestep is not None:
@@ -179,6 +222,34 @@ def set_initial_state(
     suspension joints at 0) every spring carries its static load. Eq. 71: chassis forward
     velocity ``speed`` and wheel spin ``speed / R_t`` (zero slip). ``x`` [m] is the
     chassis CG's position along the road.
+
+    Parameters
+    ----------
+    model : mujoco.MjModel
+        The car (or a scene holding it, names prefixed `prefix`).
+    data : mujoco.MjData
+        Changed in place.
+    params : VehicleParameters, optional
+        Those the model was built from.
+    speed : float
+        Forward speed U0 [m/s].
+    x : float
+        CG position along the road [m].
+    prefix : str
+        The car's name prefix in a scene.
+
+    Examples
+    --------
+    At 10 m/s every wheel spins at U0 / R_t = 10 / 0.313 = 31.95 rad/s (zero slip) and the
+    CG sits at its height h = 0.54 m (Table 13):
+
+    >>> import mujoco
+    >>> from ridecomfort_mj.vehicle import car
+    >>> model = car.load_model(scene=False)
+    >>> data = mujoco.MjData(model)
+    >>> car.set_initial_state(model, data, speed=10.0)
+    >>> round(float(data.joint("spin_rl").qvel[0]), 2), float(data.joint("chassis_free").qpos[2])
+    (31.95, 0.54)
     """
     p = VehicleParameters() if params is None else params
     check_speed(speed)
@@ -213,10 +284,29 @@ def solve_static_equilibrium(
     """Solve qacc = 0 for heave, roll, pitch and suspension travels on the current road.
 
     Starts from the current state (e.g. :func:`set_initial_state`); velocities are kept.
-    The tyre callback must be installed (inside ``with tyre_forces:``). ``extra_dofs``
-    adds DOF addresses to solve for as well (e.g. a passenger attached to a seat track,
-    whose weight changes the car's corner loads). Returns the final residual norm of those
-    accelerations [m/s^2 or rad/s^2].
+    The tyre callback must be installed (inside ``with tyre_forces:``).
+
+    Parameters
+    ----------
+    model : mujoco.MjModel
+        The car (or a scene holding it).
+    data : mujoco.MjData
+        Its state, changed in place.
+    tyre_forces : TyreForces
+        The installed tyre callback.
+    prefix : str
+        The car's name prefix in a scene.
+    extra_dofs : sequence of int
+        More DOF addresses to solve for (e.g. a passenger attached to a seat track, whose
+        weight changes the car's corner loads).
+    tol : float
+        Tolerance of :func:`scipy.optimize.root` (``method="hybr"``: relative error
+        between two iterates) [-].
+
+    Returns
+    -------
+    float
+        The final residual norm of those accelerations [m/s^2 or rad/s^2].
     """
     from scipy.optimize import root
 
@@ -240,7 +330,28 @@ def solve_static_equilibrium(
 
 
 def steer_step(delta: float, t_step: float = 1.0) -> Callable[[float], float]:
-    """Step steer: delta [rad] from time t_step [s] on (Sec. 3.13: 1 deg after 1 s)."""
+    """Step steer: delta from time t_step on (Sec. 3.13: 1 deg after 1 s).
+
+    Parameters
+    ----------
+    delta : float
+        Front steer angle after the step [rad].
+    t_step : float
+        Time of the step [s].
+
+    Returns
+    -------
+    callable
+        ``steer(t)`` [rad], for :func:`run`'s ``steer``.
+
+    Examples
+    --------
+    >>> import math
+    >>> from ridecomfort_mj.vehicle import car
+    >>> steer = car.steer_step(math.radians(1.0))
+    >>> steer(0.5), round(steer(1.0), 5)
+    (0.0, 0.01745)
+    """
     return lambda t: delta if t >= t_step else 0.0
 
 
@@ -305,6 +416,26 @@ class CarRun:
 
 
 def check_speed(speed: float) -> None:
+    """Refuse a speed that is not a finite number >= 0 m/s (the car drives forward only).
+
+    Parameters
+    ----------
+    speed : float
+        Forward speed [m/s].
+
+    Raises
+    ------
+    ParameterError
+        Naming the value and what is allowed.
+
+    Examples
+    --------
+    >>> from ridecomfort_mj.vehicle import car
+    >>> car.check_speed(-1.0)
+    Traceback (most recent call last):
+    ...
+    ridecomfort_mj.errors.ParameterError: speed must be a finite number >= 0 m/s (forward ...
+    """
     if not (np.isfinite(speed) and speed >= 0):
         raise ParameterError(
             f"speed must be a finite number >= 0 m/s (forward driving only), got {speed!r}"
@@ -314,7 +445,33 @@ def check_speed(speed: float) -> None:
 def required_road_length(
     speed: float, duration: float, params: VehicleParameters | None = None
 ) -> float:
-    """Road length from ``x = -10 m`` covering a run starting with the CG at x = 0 [m]."""
+    """Road length from ``x = -10 m`` covering a run starting with the CG at x = 0.
+
+    The 10 m behind the start, the front axle's distance a ahead of the CG, the distance
+    driven with a 5 % margin, and 5 m more.
+
+    Parameters
+    ----------
+    speed : float
+        Forward speed [m/s].
+    duration : float
+        Simulated time [s].
+    params : VehicleParameters, optional
+        For a (default Table 13).
+
+    Returns
+    -------
+    float
+        Length [m].
+
+    Examples
+    --------
+    5 s at 20 m/s: 10 + 1.131 + 105 + 5 = 121.13 m:
+
+    >>> from ridecomfort_mj.vehicle import car
+    >>> round(car.required_road_length(20.0, 5.0), 2)
+    121.13
+    """
     p = VehicleParameters() if params is None else params
     return 10.0 + p.a + speed * duration * 1.05 + 5.0
 
@@ -376,6 +533,11 @@ def run(
         Tyre callback path, see :class:`~ridecomfort_mj.vehicle.tyre.TyreForces`
         (default: the C callback when available; both give identical runs).
 
+    Returns
+    -------
+    CarRun
+        Every signal of the run, sampled at the model's timestep.
+
     Raises
     ------
     ParameterError
@@ -430,6 +592,11 @@ def run_many(
 
     Parameters are those of :func:`run`; ``steer`` is a constant angle [rad] only (no
     speed hold, torques or ``on_step``: the controls of a rollout are fixed in advance).
+
+    Returns
+    -------
+    list of CarRun
+        One run per road, in the order of `roads`.
 
     Raises
     ------
