@@ -559,8 +559,9 @@ def frequency_response(weighting: str | Weighting, f, variant: str = "iso") -> n
     Examples
     --------
     ISO 2631-1:1997 Table 3 lists Wk as 0.482 at 1 Hz, 1.039 at 5 Hz and 0.768 at 16 Hz, and
-    Wd as 1.011 at 1 Hz and 0.253 at 8 Hz (factors x 1000 in the table, rounded to three
-    digits there):
+    Wd as 1.011 at 1 Hz and 0.253 at 8 Hz (factors x 1000). The table's three digits are
+    rounded, so a value may differ by one in the last digit (16 Hz: 0.7687 here;
+    tests/test_weighting.py allows half a unit plus 0.3 %):
 
     >>> import numpy as np
     >>> from ridecomfort_mj.metrics import weighting
