@@ -23,7 +23,7 @@ from typing import Any
 from ridecomfort_mj.cli import _common
 from ridecomfort_mj.errors import ParameterError
 from ridecomfort_mj.io import atomic_write_bytes, params_dict
-from ridecomfort_mj.io.params import (
+from ridecomfort_mj.parameter_files import (
     as_record,
     load_passenger_file,
     load_seat_file,

@@ -4,7 +4,7 @@ Prints (or writes with ``--out FILE``) the TOML file of one kind with every fiel
 unit, other units allowed, default, allowed range and source; ``--table`` prints the
 Markdown provenance table the READMEs show instead. Edit the file and pass it back with
 ``--vehicle FILE`` / ``--seat-params FILE`` (simulate, demo, sweep). The format is described in
-:mod:`ridecomfort_mj.io.params`.
+:mod:`ridecomfort_mj.parameter_files`.
 """
 
 from __future__ import annotations
@@ -15,7 +15,7 @@ from pathlib import Path
 
 from ridecomfort_mj.cli import _common
 from ridecomfort_mj.io import atomic_write_bytes
-from ridecomfort_mj.io.params import KINDS, template
+from ridecomfort_mj.parameter_files import KINDS, template
 from ridecomfort_mj.provenance import provenance_table
 
 
