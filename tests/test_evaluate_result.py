@@ -91,7 +91,7 @@ def test_evaluation_round_trips_and_keeps_main_keys(tmp_path):
     assert set(r.to_dict()) == EVALUATION_KEYS  # no plots, no drive: neither key
     # the typed headline is the file's number, with its unit
     assert r.overall_a_v_comfort == r.to_dict()["overall_a_v_comfort"] > 0
-    assert evaluation.EvaluationResult.units()["overall_a_v_comfort"] == "m/s^2"
+    assert evaluation.EvaluationResult.field_units()["overall_a_v_comfort"] == "m/s^2"
     # SEAT % of a floor twice the seat's 5 Hz sine: 50 %
     assert r.extra["seat"]["z"]["seat_rms_percent"] == pytest.approx(50.0, abs=0.5)
     assert r.arc_eq84 is None
