@@ -946,3 +946,81 @@ def evaluation_table_report(
     path = Path(path)
     atomic_write_bytes(path, page.encode("utf-8"))
     return path
+
+
+# ---------------------------------------------------------------------------------------
+# study control (passive vs active seat)
+# ---------------------------------------------------------------------------------------
+
+
+def control_report(
+    path: str | os.PathLike,
+    *,
+    passive,
+    active,
+    car,
+    seat: str,
+    title: str,
+    q0: Mapping[str, float],
+    cushion_mass: float,
+    static_mass: float,
+    facts: Sequence[str] = (),
+) -> dict:
+    """``report.html`` of ``study control``: the passive and the active seat on one ride
+    (:func:`ride_report`), ratings and ARC over the whole run (as ``control.json``).
+
+    Parameters
+    ----------
+    path : path-like
+        The HTML file (written atomically).
+    passive, active : ridecomfort_mj.control.ClosedLoopRun
+        The two runs (``t``, ``signals``; the active one's ``force`` [N], ``power`` [W]).
+    car : ridecomfort_mj.vehicle.CarRun
+        The car run whose seat track drove them (its lateral seat-track acceleration
+        [m/s²] is the seat surface's ``ay``: the passenger model is planar).
+    seat : str
+        The seat-track corner (``"rr"``).
+    title : str
+    q0 : mapping
+        Static deflections for ARC [m, rad].
+    cushion_mass, static_mass : float
+        Hip-cushion mass and the passenger's segment masses [kg].
+    facts : sequence of str
+        One-line facts under the title.
+
+    Returns
+    -------
+    dict
+        As :func:`ride_report`.
+    """
+    records = []
+    for label, r in (("passive", passive), ("active", active)):
+        chans = {
+            "ax": -np.asarray(r.signals["acc_cushion_x"]),
+            "ay": np.interp(r.t, car.t, car.seat_track_acc[seat][:, 1]),
+            "az": np.asarray(r.signals["acc_cushion_z"]),
+        }
+        is_active = label == "active"
+        records.append(
+            RideRecord(
+                label,
+                r.t,
+                chans,
+                r.signals,
+                r.force if is_active else None,
+                r.power if is_active else None,
+            )
+        )
+    return ride_report(
+        path,
+        title=title,
+        records=records,
+        q0=q0,
+        cushion_mass=cushion_mass,
+        t_start=float(passive.t[0]),  # the whole run, as control.json's ARC
+        static_mass=static_mass,
+        facts=facts,
+    )
+
+
+__all__ += ["control_report"]

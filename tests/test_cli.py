@@ -213,7 +213,7 @@ def test_study_control_states_the_pull_through_air_share_under_the_literal_readi
     """Issue 19: every output using the literal F_cL states the share of time it would pull
     through air, also when it is 0 (the default's lumbar pad never opens on class B); the
     contact reading prints it only when the actuator does act through air."""
-    from ridecomfort_mj.cli.study_control import contact_lines
+    from ridecomfort_mj.studies.control_results import contact_lines
 
     closed = {
         "static_force_N": 40.0,

@@ -15,6 +15,7 @@ from ridecomfort_mj import cli
 from ridecomfort_mj import control as ctl
 from ridecomfort_mj import passenger as psg
 from ridecomfort_mj.studies import control as S
+from ridecomfort_mj.studies.control_results import ControlResult
 from ridecomfort_mj.studies.transmissibility import RoughRide, rough_ride_input
 
 
@@ -369,6 +370,11 @@ def test_cli_study_control_short_run(tmp_path, capsys):
     assert res["stabilizable"] is True and res["detectable"] is True
     assert "versions" in res and "parameters" in res
     assert (tmp_path / "linearization.json").exists()
+    # the typed result reads control.json back whole (issue 20)
+    text = (tmp_path / "control.json").read_text()
+    typed = ControlResult.from_json(text)
+    assert typed.to_dict() == json.loads(text) and ControlResult.from_json(typed.to_json()) == typed
+    assert typed.arc_reduction == res["arc_reduction_pct"] and typed.R == 1e-4
 
 
 @pytest.mark.parametrize(

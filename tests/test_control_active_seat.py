@@ -17,6 +17,7 @@ from ridecomfort_mj import control as ctl
 from ridecomfort_mj import passenger as psg
 from ridecomfort_mj.metrics.weighting import apply_weighting
 from ridecomfort_mj.studies import control as S
+from ridecomfort_mj.studies import control_results as C
 from ridecomfort_mj.studies import demo
 from ridecomfort_mj.studies.transmissibility import RoughRide, rough_ride_input
 
@@ -268,7 +269,7 @@ def short_study():
 
 
 def test_control_study_keys_and_report_state_every_standard(short_study):
-    from ridecomfort_mj.cli.study_control import report_text
+    from ridecomfort_mj.studies.control_results import report_text
 
     res = short_study
     assert res["observer"] == "spec" and res["observer_is_extension"] is False
@@ -530,8 +531,14 @@ def test_study_files_record_the_passenger_they_ran_on(tmp_path, argv, name):
         ]
     )
     assert rc == 0
-    res = json.loads((tmp_path / name).read_text())
+    text = (tmp_path / name).read_text()
+    res = json.loads(text)
     assert res["passenger_preset"] == psg.LEGACY_PRESET
+    # the typed result reads the file back whole and writes the same keys and numbers
+    cls = {"actuator": C.ActuatorResult, "backrest": C.BackrestResult, "limits": C.LimitsResult}
+    typed = cls[argv[0]].from_json(text)
+    assert typed.to_dict() == res and type(typed).from_json(typed.to_json()) == typed
+    assert typed.summary()  # a line per point (or crossover)
     p = res["parameters"]
     assert (p["stiffness_set"], p["equilibrium"], p["seat"]["backrest_min_preload"]) == (
         "modified",

@@ -235,6 +235,9 @@ def test_sweep_effort_writes_json_csv_png_that_agree(tmp_path, capsys):
     # the 20 ms scan; Table 18's stays stable over it
     assert rows[0]["peak_force_max_n"] > rows[1]["peak_force_max_n"]
     assert rows[0]["destabilising_delay_s"] is not None and rows[1]["destabilising_delay_s"] is None
+    typed = E.EffortSweepResult.from_json((out / "sweep_effort.json").read_text())
+    assert typed.to_dict() == res and E.EffortSweepResult.from_json(typed.to_json()) == typed
+    assert typed.rows() == rows
     back = E.read_effort_csv((out / "sweep_effort.csv").read_text())
     assert len(back) == len(rows)
     for r, b in zip(rows, back):

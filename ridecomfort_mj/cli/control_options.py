@@ -105,15 +105,8 @@ def check_study_arguments(args) -> None:
 
 
 def meta(params=None, **extra) -> dict:
-    """Provenance of a result file: versions, the passenger's parameters and preset name
-    (None for a parameter file that matches no preset), and `extra`."""
-    from ridecomfort_mj import io
-    from ridecomfort_mj.passenger.parameters import PassengerParameters, preset_name
+    """Provenance of a result file
+    (:func:`ridecomfort_mj.studies.control_results.provenance`)."""
+    from ridecomfort_mj.studies.control_results import provenance
 
-    params = params if params is not None else PassengerParameters()
-    return {
-        "versions": io.versions(),
-        "parameters": io.params_dict(params),
-        "passenger_preset": preset_name(params),
-        **extra,
-    }
+    return provenance(params, **extra)

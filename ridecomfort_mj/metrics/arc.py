@@ -208,6 +208,43 @@ def arc_running(
     return t + dt, np.cumsum(integrand) * dt
 
 
+def running_energies(
+    t,
+    q: Mapping[str, np.ndarray],
+    q0: Mapping[str, float],
+    weights: Mapping[str, float] = EQ84_WEIGHTS,
+) -> dict[str, np.ndarray]:
+    """Running weighted energy of each ARC term, w_i ∫_0^t q*_i² dt' [s] (Eq. 82 times the
+    term's weight; Figs. 43-44 plot their growth; their sum is :func:`arc_running`).
+
+    Parameters
+    ----------
+    t : array_like, shape (n,)
+        Uniform time base [s].
+    q, q0 : mappings
+        Deflections and static deflections (m or rad) for every term of ``weights``.
+    weights : mapping
+        Term weights w_i [-]; default Eq. 84's six terms.
+
+    Returns
+    -------
+    dict of str to ndarray, shape (n,)
+        Per term, the running integral at the end of each sample interval [s].
+
+    Examples
+    --------
+    >>> t = np.arange(4) * 0.5
+    >>> e = running_energies(t, {"L5S1_axial": np.full(4, 2.0)}, {"L5S1_axial": 1.0},
+    ...                      weights={"L5S1_axial": 1.0})
+    >>> e["L5S1_axial"].tolist()
+    [0.5, 1.0, 1.5, 2.0]
+    """
+    names = tuple(weights)
+    dt, qq = _check(t, q, names)
+    qs = normalized_deflections(qq, q0, names)
+    return {k: np.cumsum(float(weights[k]) * qs[k] ** 2) * dt for k in names}
+
+
 def arc_total(
     t,
     q: Mapping[str, np.ndarray],

@@ -31,16 +31,20 @@ import io as _io
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Any
+from pathlib import Path
+from typing import Any, ClassVar
 
 import numpy as np
 
 from ridecomfort_mj import control as ctl
+from ridecomfort_mj import io as rio
 from ridecomfort_mj import passenger as psg
 from ridecomfort_mj import road as road_mod
 from ridecomfort_mj.errors import ControlDesignError, ParameterError
 from ridecomfort_mj.passenger.parameters import PassengerParameters, passenger_preset
+from ridecomfort_mj.plotting import effort as plots
 from ridecomfort_mj.progress import ProgressCallback, Stages, check
+from ridecomfort_mj.results import Result, value
 from ridecomfort_mj.studies import control as S
 
 DEFAULT_PEAK_FORCE_N = 30.0
@@ -729,6 +733,132 @@ def read_effort_csv(text: str) -> list[dict]:
                 row[k] = float(c)
         out.append(row)
     return out
+
+
+def _row_text(r: dict) -> str:
+    dd = r.get("destabilising_delay_s")
+    br = r.get("destabilising_delay_bracket_s") or [None, None]
+    delay = (
+        f"unstable from {1e3 * dd:.0f} ms"
+        if dd is not None
+        else f"stable to {1e3 * br[0]:.0f} ms"
+        if br[0] is not None
+        else ""
+    )
+    if r.get("diverged"):
+        return f"R {r['R_per_N2']:8.2g}: DIVERGES on the reference road; delay {delay}"
+    f = r["peak_force_n"]
+    return (
+        f"R {r['R_per_N2']:8.2g}: ARC {r['arc_reduction_pct']:5.1f} %, a_w,z "
+        f"{r['iso_a_w_z_change_pct']:+5.1f} %, peak F {f['hip']:.1f}/{f['lumbar']:.1f}/"
+        f"{f['thorax']:.1f} N, mean |P| {r['mean_abs_power_w']:.3g} W, "
+        f"{'within' if r['meets_budget'] else 'over'} budget, delay {delay}"
+    )
+
+
+@dataclass(frozen=True, eq=False)
+class EffortSweepResult(Result):
+    """``study sweep-effort``: the front of control at equal effort, per preset
+    (:func:`effort_sweep`): ``sweep_effort.json``, ``sweep_effort.csv`` (one line per
+    design, :func:`effort_csv`) and ``sweep_effort.png``
+    (:func:`ridecomfort_mj.plotting.effort.effort_front_figure`)."""
+
+    json_name: ClassVar[str] = "sweep_effort.json"
+
+    presets: dict[str, Any] = value(doc="per preset: rows, passive_arc [s], choice")
+    budget: dict[str, Any] = value(doc="EffortBudget.to_json: N, W, s")
+    R_values: list[float] = value(unit="1/N^2")
+    delays_s: list[float] = value(unit="s", doc="the delay scan of the crossovers")
+    road: str = value(doc="the budget's reference road")
+    observer: str = value()
+    command: str = value()
+    versions: dict[str, Any] = value()
+    parameters: dict[str, Any] = value(doc="per preset: its PassengerParameters")
+
+    def rows(self) -> list[dict]:
+        """Every preset's rows, in order (:func:`sweep_rows`)."""
+        return sweep_rows(self.to_dict())
+
+    def write_files(self, folder: str | Path) -> list[Path]:
+        """``sweep_effort.csv``."""
+        path = Path(folder) / "sweep_effort.csv"
+        return [rio.atomic_write_bytes(path, effort_csv(self.rows()).encode())]
+
+    def plot(self, folder: str | Path) -> list[Path]:
+        """``sweep_effort.png``."""
+        fig = plots.effort_front_figure(self.to_dict())
+        return [rio.save_figure(fig, Path(folder) / "sweep_effort.png")]
+
+    def summary(self) -> str:
+        """Per preset: its passive ARC, one line per design and the budget's choice."""
+        lines = []
+        for name, entry in self.presets.items():
+            lines.append(f"{name} (passive ARC {entry['passive_arc']:.4g} s on class {self.road}):")
+            lines += ["  " + _row_text(r) for r in entry["rows"]]
+            ch = entry.get("choice")
+            if ch:
+                lines.append(
+                    "  budget: " + ch["error"]
+                    if "error" in ch
+                    else f"  budget: R {ch['R_per_N2']:.3g} ({ch['binding']} binding) -> "
+                    + _row_text(ch["design"])
+                )
+        return "\n".join(lines)
+
+
+def sweep_effort(
+    presets: Sequence[str],
+    R_values: Sequence[float] = DEFAULT_SWEEP_R,
+    *,
+    budget: EffortBudget = EffortBudget(),
+    max_delay: float = max(SWEEP_DELAYS),
+    choose: bool = False,
+    observer: str = "spec",
+    progress: ProgressCallback | None = None,
+) -> EffortSweepResult:
+    """``study sweep-effort``: :func:`effort_sweep` with a delay scan to `max_delay`, as a
+    typed result with its provenance.
+
+    Parameters
+    ----------
+    presets : sequence of str
+        Passenger preset names (each once).
+    R_values : sequence of float
+        Control weights R [1/N²].
+    budget : EffortBudget
+    max_delay : float
+        End of the delay scan [s] (in (0, 0.5]): :data:`SWEEP_DELAYS` below it, then it.
+    choose : bool
+        Also the R chosen from the budget per preset (:func:`choose_R`; slower).
+    observer : {"spec", "seat-track-input"}
+    progress : callable, optional
+
+    Returns
+    -------
+    EffortSweepResult
+    """
+    if not (max_delay > 0 and max_delay <= 0.5):
+        raise ParameterError(f"the delay scan must end in (0, 500] ms, got {1e3 * max_delay} ms")
+    names = list(presets)
+    if len(set(names)) != len(names):
+        raise ParameterError(f"a preset is named twice: {names}")
+    delays = [*(x for x in SWEEP_DELAYS if x < max_delay), max_delay]
+    res = effort_sweep(
+        names,
+        R_values,
+        budget=budget,
+        delays=delays,
+        choose=choose,
+        observer=observer,
+        progress=progress,
+    )
+    record = {
+        **res,
+        "command": "study sweep-effort",
+        "versions": rio.versions(),
+        "parameters": {n: rio.params_dict(passenger_preset(n)) for n in names},
+    }
+    return EffortSweepResult.from_dict(rio.params_dict(record))
 
 
 # ---------------------------------------------------------------------------------------
