@@ -10,7 +10,12 @@ import numpy as np
 
 from ridecomfort_mj import road as road_mod
 from ridecomfort_mj.cli import _common as _cli_common
-from ridecomfort_mj.cli.options import add_seed_argument
+from ridecomfort_mj.cli.options import (
+    add_seed_argument,
+    executor_from_args,
+    passenger_parameters_from_args,
+)
+from ridecomfort_mj.cli.param_options import vehicle_from_args
 from ridecomfort_mj.errors import ParameterError
 
 
@@ -110,3 +115,39 @@ def meta(params=None, **extra) -> dict:
     from ridecomfort_mj.studies.control_results import provenance
 
     return provenance(params, **extra)
+
+
+def execution(args):
+    """The :class:`~ridecomfort_mj.studies.control.Execution` of the executor options
+    (:func:`~ridecomfort_mj.cli.options.executor_from_args`)."""
+    from ridecomfort_mj.studies import control as S
+
+    return S.Execution(
+        out=args.out,
+        **executor_from_args(args),
+        progress=_cli_common.ProgressBar("sweep points"),
+    )
+
+
+def ride_arguments(args) -> dict:
+    """The ride and passenger of a study's arguments (keywords of the library calls)."""
+    return dict(
+        road=args.road,
+        duration=args.duration,
+        speed=args.speed,
+        seed=args.seed,
+        observer=args.observer,
+        passenger=passenger_parameters_from_args(args),
+        vehicle_params=None if getattr(args, "vehicle", None) is None else vehicle_from_args(args),
+    )
+
+
+def number_list(text: str | None, flag: str, scale: float = 1.0, positive: bool = False):
+    """A comma-separated option times `scale` (None: the library's default); each >= 0
+    (> 0 with `positive`)."""
+    if text is None:
+        return None
+    vals = [scale * v for v in floats(text, flag)]
+    if any(not (v > 0 if positive else v >= 0) for v in vals):
+        raise ParameterError(f"{flag} must be {'> 0' if positive else '>= 0'}")
+    return vals

@@ -1,14 +1,9 @@
 """``ridecomfort study control|actuator|backrest|limits``: the active-seat studies of Chapter 5.
 
-* ``study control --road A|..|H|bump --duration 10 [--observer spec|seat-track-input]
-  [--design arc|comfort] --out DIR`` → ``control.json`` (every standard's reading passive
-  and active next to ARC, ARC at 5 s and by direction, forces and powers per actuator,
-  the observer's convergence and return difference, bump survival, delay crossover ...),
-  ``linearization.json`` (Fig. 40 check), ``frequency_response.json`` and Figs. 40-47 (+ 49).
-* ``study actuator --out DIR`` → ``actuator.json``: ARC reduction vs actuator pure delay,
-  first-order Padé delay and first-order-lag bandwidth, with the crossovers (Fig. 54).
-* ``study backrest --angles 0,10,20,30 --out DIR`` → ``backrest.json``.
-* ``study limits --out DIR`` → ``limits.json``: force limits and push-only bladders.
+Each command parses, makes one call of :mod:`ridecomfort_mj.studies.control_results`
+(``control``, ``actuator``, ``backrest``, ``limits``) and hands the typed result to
+:func:`ridecomfort_mj.output.write` (``control.json`` and Figs. 40-47, 49;
+``actuator_summary.json`` and Fig. 54; ``backrest.json``; ``limits.json``).
 """
 
 from __future__ import annotations
@@ -17,13 +12,7 @@ import argparse
 import dataclasses
 
 from ridecomfort_mj.cli import _common as _cli_common
-from ridecomfort_mj.cli.control_options import add_design_arguments as _design_args
-from ridecomfort_mj.cli.control_options import add_observer_argument as _observer_arg
-from ridecomfort_mj.cli.control_options import add_study_arguments as _common
-from ridecomfort_mj.cli.control_options import check_R as _check_R
-from ridecomfort_mj.cli.control_options import check_study_arguments as _check
-from ridecomfort_mj.cli.control_options import comfort_weights_arg
-from ridecomfort_mj.cli.control_options import floats as _floats
+from ridecomfort_mj.cli import control_options as co
 from ridecomfort_mj.cli.options import (
     add_effort_arguments,
     add_executor_options,
@@ -31,8 +20,6 @@ from ridecomfort_mj.cli.options import (
     add_plots_argument,
     add_road_argument,
     effort_budget_from_args,
-    executor_from_args,
-    passenger_parameters_from_args,
 )
 from ridecomfort_mj.cli.param_options import add_param_options, copy_param_files, vehicle_from_args
 from ridecomfort_mj.errors import ParameterError
@@ -49,7 +36,7 @@ def register_study(sub) -> None:
         "LQR on the nonlinear model.",
     )
     add_road_argument(p, "A")
-    _common(p)
+    co.add_study_arguments(p)
     p.add_argument(
         "--mode",
         choices=("one-way", "scene"),
@@ -57,7 +44,7 @@ def register_study(sub) -> None:
         help="one-way: car run, then the passenger driven by its seat motion (as "
         "the dissertation); scene: car + passenger in one model, two-way",
     )
-    _design_args(p)
+    co.add_design_arguments(p)
     p.add_argument(
         "--kind",
         choices=("discrete", "continuous"),
@@ -80,74 +67,44 @@ def register_study(sub) -> None:
     add_passenger_argument(p)
     p.set_defaults(func=run_control)
 
-    p = sub.add_parser(
-        "actuator",
-        formatter_class=F,
-        help="ARC reduction vs actuator delay and bandwidth (Fig. 54)",
-    )
-    add_road_argument(p, "A")
-    _common(p)
-    p.add_argument("--delays-ms", default=None, help="comma-separated delays [ms] (default sweep)")
-    p.add_argument(
-        "--pade-delays-ms",
-        default=None,
-        help="comma-separated first-order Pade delays [ms] (default sweep, to 300 ms)",
-    )
-    p.add_argument("--bandwidths-hz", default=None, help="comma-separated break frequencies [Hz]")
-    _observer_arg(p)
-    add_passenger_argument(p)
-    add_param_options(p)
-    add_executor_options(p, what="sweep points")
-    p.set_defaults(func=run_actuator)
-
-    p = sub.add_parser(
-        "backrest", formatter_class=F, help="passive and active ARC vs backrest angle (Section 5.9)"
-    )
-    p.add_argument("--angles", default="0,10,20,30", help="comma-separated backrest angles [deg]")
-    add_road_argument(p, "A")
-    _common(p)
-    _observer_arg(p)
-    add_passenger_argument(p)
-    add_param_options(p)
-    add_executor_options(p, what="sweep points")
-    p.set_defaults(func=run_backrest)
-
-    p = sub.add_parser(
-        "limits", formatter_class=F, help="force limits and push-only bladders (Section 5.10)"
-    )
-    add_road_argument(p, "A")
-    _common(p)
-    p.add_argument("--limits-n", default="50,20,10,5", help="comma-separated force limits [N]")
-    _observer_arg(p)
-    add_passenger_argument(p)
-    add_param_options(p)
-    add_executor_options(p, what="sweep points")
-    p.set_defaults(func=run_limits)
+    for name, (what, options) in _SWEEPS.items():
+        p = sub.add_parser(name, formatter_class=F, help=what)
+        add_road_argument(p, "A")
+        co.add_study_arguments(p)
+        for flag, default, text in options:
+            p.add_argument(flag, default=default, help=text)
+        co.add_observer_argument(p)
+        add_passenger_argument(p)
+        add_param_options(p)
+        add_executor_options(p, what="sweep points")
+        p.set_defaults(
+            func={"actuator": run_actuator, "backrest": run_backrest}.get(name, run_limits)
+        )
 
 
-def _execution(args):
-    """The :class:`~ridecomfort_mj.studies.control.Execution` of the executor options
-    (:func:`~ridecomfort_mj.cli.options.executor_from_args`)."""
-    from ridecomfort_mj.studies import control as S
-
-    return S.Execution(
-        out=args.out,
-        **executor_from_args(args),
-        progress=_cli_common.ProgressBar("sweep points"),
-    )
-
-
-def _ride_args(args) -> dict:
-    """The ride and passenger of a study's arguments (keywords of the library calls)."""
-    return dict(
-        road=args.road,
-        duration=args.duration,
-        speed=args.speed,
-        seed=args.seed,
-        observer=args.observer,
-        passenger=passenger_parameters_from_args(args),
-        vehicle_params=None if getattr(args, "vehicle", None) is None else vehicle_from_args(args),
-    )
+#: The sweeps: help and their own options (flag, default, help).
+_SWEEPS = {
+    "actuator": (
+        "ARC reduction vs actuator delay and bandwidth (Fig. 54)",
+        [
+            ("--delays-ms", None, "comma-separated delays [ms] (default sweep)"),
+            (
+                "--pade-delays-ms",
+                None,
+                "comma-separated first-order Pade delays [ms] (default sweep, to 300 ms)",
+            ),
+            ("--bandwidths-hz", None, "comma-separated break frequencies [Hz]"),
+        ],
+    ),
+    "backrest": (
+        "passive and active ARC vs backrest angle (Section 5.9)",
+        [("--angles", "0,10,20,30", "comma-separated backrest angles [deg]")],
+    ),
+    "limits": (
+        "force limits and push-only bladders (Section 5.10)",
+        [("--limits-n", "50,20,10,5", "comma-separated force limits [N]")],
+    ),
+}
 
 
 def _write(args, result, **used) -> int:
@@ -171,16 +128,15 @@ def _write(args, result, **used) -> int:
 def run_control(args) -> int:
     from ridecomfort_mj.studies import control_results as C
 
-    _check(args)
-    _check_R(args.R)
-    cw = comfort_weights_arg(args.comfort_weights, args.design)
+    co.check_study_arguments(args)
+    co.check_R(args.R)
+    cw = co.comfort_weights_arg(args.comfort_weights, args.design)
     if args.design == "comfort" and args.kind != "discrete":
         raise ParameterError("--design comfort needs --kind discrete")
     budget = None
     if not args.no_effort_budget and args.mode == "one-way":
         budget = effort_budget_from_args(args, duration=args.duration, speed=args.speed)
-    kw = _ride_args(args)
-    scene = args.mode == "scene"
+    kw = co.ride_arguments(args)
     bprog = _cli_common.ProgressBar("R from the effort budget", unit="test")
     result = C.control(
         **kw,
@@ -191,67 +147,44 @@ def run_control(args) -> int:
         comfort_weights=cw,
         budget=budget,
         crossover_delay=not args.no_crossover,
-        progress=_cli_common.ProgressBar("study control" + (" (scene)" if scene else "")),
+        progress=_cli_common.ProgressBar(f"study control ({args.mode})", unit="stage"),
         budget_progress=bprog,
     )
     bprog.close()
     return _write(args, result, vehicle=vehicle_from_args(args), seat=kw["passenger"].seat)
 
 
-def _list(text: str | None, flag: str, scale: float = 1.0, positive: bool = False):
-    """A comma-separated option times `scale` (None: the library's default); each >= 0
-    (> 0 with `positive`)."""
-    if text is None:
-        return None
-    vals = [scale * v for v in _floats(text, flag)]
-    if any(not (v > 0 if positive else v >= 0) for v in vals):
-        raise ParameterError(f"{flag} must be {'> 0' if positive else '>= 0'}")
-    return vals
+def _sweep(args, name: str, **kw) -> int:
+    """Run sweep `name` of :mod:`ridecomfort_mj.studies.control_results` and write it."""
+    from ridecomfort_mj.studies import control_results as C
+
+    co.check_study_arguments(args)
+    result = getattr(C, name)(
+        **co.ride_arguments(args),
+        **kw,
+        execution=co.execution(args),
+        progress=_cli_common.ProgressBar(f"study {name}", unit="stage"),
+    )
+    return _write(args, result)
 
 
 def run_actuator(args) -> int:
-    from ridecomfort_mj.studies import control_results as C
-
-    _check(args)
-    delays = _list(args.delays_ms, "--delays-ms", 1e-3)
-    pades = _list(args.pade_delays_ms, "--pade-delays-ms", 1e-3)
-    bws = _list(args.bandwidths_hz, "--bandwidths-hz", positive=True)
-    result = C.actuator(
-        **_ride_args(args),
-        delays=delays,
-        pade_delays=pades,
-        bandwidths=bws,
-        execution=_execution(args),
-        progress=_cli_common.ProgressBar("study actuator"),
+    return _sweep(
+        args,
+        "actuator",
+        delays=co.number_list(args.delays_ms, "--delays-ms", 1e-3),
+        pade_delays=co.number_list(args.pade_delays_ms, "--pade-delays-ms", 1e-3),
+        bandwidths=co.number_list(args.bandwidths_hz, "--bandwidths-hz", positive=True),
     )
-    return _write(args, result)
 
 
 def run_backrest(args) -> int:
-    from ridecomfort_mj.studies import control_results as C
-
-    _check(args)
-    angles = _floats(args.angles, "--angles")
+    angles = co.floats(args.angles, "--angles")
     if any(not (-10 <= a <= 45) for a in angles):
         raise ParameterError("--angles must lie in -10..45 deg")
-    result = C.backrest(
-        **_ride_args(args),
-        angles_deg=angles,
-        execution=_execution(args),
-        progress=_cli_common.ProgressBar("study backrest"),
-    )
-    return _write(args, result)
+    return _sweep(args, "backrest", angles_deg=angles)
 
 
 def run_limits(args) -> int:
-    from ridecomfort_mj.studies import control_results as C
-
-    _check(args)
-    limits = [None, *_list(args.limits_n, "--limits-n", positive=True)]  # None: no limit
-    result = C.limits(
-        **_ride_args(args),
-        limits_n=limits,
-        execution=_execution(args),
-        progress=_cli_common.ProgressBar("study limits"),
-    )
-    return _write(args, result)
+    limits = [None, *co.number_list(args.limits_n, "--limits-n", positive=True)]  # None: no limit
+    return _sweep(args, "limits", limits_n=limits)
