@@ -1,12 +1,6 @@
-"""``ridecomfort study sweep-effort``: the front of control at equal effort, per preset.
-
-``study sweep-effort [--passenger A,B] [--R-values ...] [--choose] --out DIR`` sweeps R on
-the effort budget's reference road (ISO 8608 class B, seed 0) for each passenger preset
-and writes ``sweep_effort.json`` (rows, budget, provenance), ``sweep_effort.csv`` (one
-line per design) and ``sweep_effort.png`` (ARC reduction against peak force, mean power
-and ISO a_w,z, and each design's smallest destabilising delay;
-:func:`ridecomfort_mj.plotting.effort.effort_front_figure`). ``--choose`` adds the R chosen from
-the budget per preset (:func:`ridecomfort_mj.studies.effort.choose_R`; slower).
+"""``ridecomfort study sweep-effort``: the front of control at equal effort, per preset:
+one call of :func:`ridecomfort_mj.studies.effort.sweep_effort`, its typed result written
+by :func:`ridecomfort_mj.output.write` (``sweep_effort.json``, ``.csv``, ``.png``).
 """
 
 from __future__ import annotations
@@ -15,8 +9,7 @@ import argparse
 from pathlib import Path
 
 from ridecomfort_mj.cli import _common
-from ridecomfort_mj.cli.control_options import add_observer_argument as _observer_arg
-from ridecomfort_mj.cli.control_options import floats as _floats
+from ridecomfort_mj.cli import control_options as co
 from ridecomfort_mj.cli.options import add_effort_arguments, effort_budget_from_args
 from ridecomfort_mj.errors import ParameterError
 from ridecomfort_mj.passenger.parameters import DEFAULT_PRESET, LEGACY_PRESET
@@ -55,7 +48,7 @@ def register_study(sub) -> None:
         action="store_true",
         help="also pick R from the budget per preset (bisection; robustness runs on A-C, bump)",
     )
-    _observer_arg(p)
+    co.add_observer_argument(p)
     add_effort_arguments(p, duration_help="default: --duration")
     p.add_argument("--out", type=Path, required=True, metavar="DIR", help="output directory")
     p.add_argument("--force", action="store_true", help="replace a non-empty foreign --out")
@@ -65,7 +58,6 @@ def register_study(sub) -> None:
 def run_sweep_effort(args) -> int:
     from ridecomfort_mj import output
     from ridecomfort_mj.io import resultdir
-    from ridecomfort_mj.passenger.parameters import passenger_preset
     from ridecomfort_mj.studies import effort as E
 
     if not (args.duration > 0 and args.duration < 1e4):
@@ -73,20 +65,12 @@ def run_sweep_effort(args) -> int:
     if not (args.speed > 0 and args.speed < 1e3):
         raise ParameterError(f"--speed must be > 0 m/s, got {args.speed}")
     names = [n.strip() for n in args.passenger.split(",") if n.strip()]
-    if not names:
-        raise ParameterError("--passenger is empty: give one or more preset names")
-    for n in names:
-        passenger_preset(n)  # an unknown name lists the valid ones
-    if len(set(names)) != len(names):
-        raise ParameterError(f"--passenger names a preset twice: {args.passenger!r}")
-    Rs = _floats(args.R_values, "--R-values")
-    if any(not (r > 0) for r in Rs):
-        raise ParameterError(f"--R-values must be > 0 [1/N^2], got {args.R_values!r}")
+    Rs = co.number_list(args.R_values, "--R-values", positive=True)
     if not (args.max_delay_ms > 0 and args.max_delay_ms <= 500):
         raise ParameterError(f"--max-delay-ms must lie in (0, 500] ms, got {args.max_delay_ms}")
     budget = effort_budget_from_args(args, duration=args.duration, speed=args.speed)
     resultdir.check_out_dir(args.out, force=args.force)
-    result = E.sweep_effort(
+    result = E.sweep_effort(  # checks the preset names before any run
         names,
         Rs,
         budget=budget,

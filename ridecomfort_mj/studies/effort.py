@@ -822,7 +822,7 @@ def sweep_effort(
     Parameters
     ----------
     presets : sequence of str
-        Passenger preset names (each once).
+        Passenger preset names (each once; checked before any run).
     R_values : sequence of float
         Control weights R [1/N²].
     budget : EffortBudget
@@ -840,8 +840,12 @@ def sweep_effort(
     if not (max_delay > 0 and max_delay <= 0.5):
         raise ParameterError(f"the delay scan must end in (0, 500] ms, got {1e3 * max_delay} ms")
     names = list(presets)
+    if not names:
+        raise ParameterError("no passenger preset given: name one or more presets")
+    for n in names:
+        passenger_preset(n)  # an unknown name lists the valid ones, before any run
     if len(set(names)) != len(names):
-        raise ParameterError(f"a preset is named twice: {names}")
+        raise ParameterError(f"a passenger preset is named twice: {', '.join(names)}")
     delays = [*(x for x in SWEEP_DELAYS if x < max_delay), max_delay]
     res = effort_sweep(
         names,
