@@ -84,8 +84,8 @@ def test_control_result_round_trip_keys_and_files(short_control, tmp_path):
     # typed numbers are the file's numbers, with their units
     assert d["arc_reduction_pct"] == r.arc_reduction
     assert r.arc_reduction == pytest.approx(100 * (r.arc_passive - r.arc_active) / r.arc_passive)
-    assert C.ControlResult.units()["arc_passive"] == "s"
-    assert C.ControlResult.units()["peak_force"] == "N"
+    assert C.ControlResult.field_units()["arc_passive"] == "s"
+    assert C.ControlResult.field_units()["peak_force"] == "N"
     written = output.write(r, tmp_path / "o", command=["test"], staged=False, echo=None)
     assert written[0] == "control.json"
     files = set(written)

@@ -83,7 +83,7 @@ def register_study(sub) -> None:
 
 
 #: The sweeps: help and their own options (flag, default, help).
-_SWEEPS = {
+_SWEEPS: dict[str, tuple[str, list[tuple[str, str | None, str]]]] = {
     "actuator": (
         "ARC reduction vs actuator delay and bandwidth (Fig. 54)",
         [

@@ -124,7 +124,7 @@ class FlatResult(Result):
             for f in self._json_fields()
         )
 
-    __hash__ = None  # type: ignore[assignment]
+    __hash__ = None
 
 
 def _field(cls, name: str) -> dataclasses.Field:
