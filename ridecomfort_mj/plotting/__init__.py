@@ -9,7 +9,9 @@ so importing a study or the command line does not load it. Modules, by topic:
 * :mod:`~ridecomfort_mj.plotting.standards` - the comfort standards (Chapter 4);
 * :mod:`~ridecomfort_mj.plotting.metrics` - ``ridecomfort metrics`` (signals, spectra);
 * :mod:`~ridecomfort_mj.plotting.evaluation` - ``ridecomfort evaluate``;
-* :mod:`~ridecomfort_mj.plotting.effort` - the equal-effort control study.
+* :mod:`~ridecomfort_mj.plotting.effort` - the equal-effort control study;
+* :mod:`~ridecomfort_mj.plotting.control` - the active-seat studies (Figs. 40-47, 49, 54);
+* :mod:`~ridecomfort_mj.plotting.sweeps` - Pareto fronts and carpet plots of the sweeps.
 
 Figure functions return a matplotlib ``Figure`` (``*_figure``) or write PNGs atomically
 through :func:`ridecomfort_mj.io.save_figure` and return their paths (``plot_*``,
