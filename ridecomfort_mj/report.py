@@ -208,7 +208,7 @@ def psd_figure(records: Sequence[RideRecord], t_start: float):
         tw = ax.twinx()
         tw.semilogx(
             fw,
-            np.abs(weighting.frequency_response(w, fw)),
+            np.abs(weighting.analog_response(w, fw)),
             "k--",
             lw=1.0,
             label=f"|{w}(f)| (ISO 2631-1 Table A.2)",

@@ -118,7 +118,7 @@ def test_weighting_filter_state_space_is_the_iso_weighting(name):
     sys = ctl.weighting_system(name)
     f = np.array([0.1, 0.5, 1.0, 4.0, 8.0, 16.0, 50.0, 200.0])
     H = np.array([complex(np.squeeze(sys(2j * np.pi * fi))) for fi in f])
-    np.testing.assert_allclose(H, wt.frequency_response(name, f), rtol=1e-8)
+    np.testing.assert_allclose(H, wt.analog_response(name, f), rtol=1e-8)
     d = ct.c2d(sys, 1e-3, method="zoh")
     assert np.abs(d.A).max() < 10 and np.all(np.abs(np.linalg.eigvals(d.A)) < 1)
 

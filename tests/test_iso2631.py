@@ -9,7 +9,7 @@ import pytest
 
 from ridecomfort_mj.metrics import absorbed_power as ap
 from ridecomfort_mj.metrics import bs6841, iso2631, vdi2057
-from ridecomfort_mj.metrics.weighting import apply_weighting, frequency_response
+from ridecomfort_mj.metrics.weighting import analog_response, apply_weighting
 
 FS = 1000.0
 
@@ -183,7 +183,7 @@ def test_bs6841_vdv_and_eq77_quartic_mean():
 def test_bs6841_weighted_signals_use_wb_on_z():
     t, z = sine(1.0, 8.0, 30.0)
     w = bs6841.weighted_signals({"z": z}, FS)
-    expected = abs(frequency_response("Wb", 8.0, "bs6841")) / math.sqrt(2)
+    expected = abs(analog_response("Wb", 8.0, "bs6841")) / math.sqrt(2)
     assert iso2631.weighted_rms(w["z"][t > 15]) == pytest.approx(expected, rel=1e-4)
     with pytest.raises(ValueError, match="no BS 6841 weighting for axis"):
         bs6841.weighted_signals({"w": z}, FS)
@@ -207,7 +207,7 @@ def test_vdi2057_line_sum_form_double_weights_and_grows_with_record_length():
     aside); for white noise the linear sum of line amplitudes grows like √T, the guideline
     K does not."""
     A, f = 0.3, 5.0
-    W = abs(frequency_response("Wk", f, "dissertation"))
+    W = abs(analog_response("Wk", f, "dissertation"))
     expected = 20.0 * W * A / math.sqrt(2)
     _, steady = sine(A * W, f, 40.0)  # the weighted signal in steady state, whole periods
     assert vdi2057.k_sum_eq79(steady, FS) == pytest.approx(expected, rel=1e-9)

@@ -10,7 +10,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from ridecomfort_mj.metrics import measured
-from ridecomfort_mj.metrics.weighting import frequency_response
+from ridecomfort_mj.metrics.weighting import analog_response
 
 
 def csv_text(fs=200.0, T=2.0, cols=("ax", "az"), f=5.0, A=1.0, fmt="{:.6f}"):
@@ -125,8 +125,8 @@ def _eval(fs=500.0, T=30.0, A=0.8, f=5.0, with_xy=True, offset=0.0):
 def test_metrics_of_sinusoids_match_closed_forms():
     t, ch = _eval()
     m = measured.evaluate(t, ch).metrics
-    wk = abs(frequency_response("Wk", 5.0))
-    wd = abs(frequency_response("Wd", 1.6))
+    wk = abs(analog_response("Wk", 5.0))
+    wd = abs(analog_response("Wd", 1.6))
     # weighted r.m.s. over the whole record includes the 0.4 Hz high-pass start transient
     assert m["per_axis"]["az"]["a_w_rms"] == pytest.approx(wk * 0.8 / math.sqrt(2), rel=5e-3)
     assert m["per_axis"]["ax"]["a_w_rms"] == pytest.approx(wd * 0.3 / math.sqrt(2), rel=2e-2)

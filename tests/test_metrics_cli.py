@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from ridecomfort_mj import cli
-from ridecomfort_mj.metrics.weighting import frequency_response
+from ridecomfort_mj.metrics.weighting import analog_response
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 
@@ -44,7 +44,7 @@ def test_metrics_command_end_to_end(tmp_path):
         "msdv",
     ):
         assert key in m
-    wk = abs(frequency_response("Wk", 5.0))
+    wk = abs(analog_response("Wk", 5.0))
     assert m["per_axis"]["az"]["a_w_rms"] == pytest.approx(wk * 0.8 / math.sqrt(2), rel=1e-2)
     assert m["vdi2057_k"] == pytest.approx(20 * 0.8 / math.sqrt(2), rel=1e-3)
     assert m["a_v_health"] > m["a_v_comfort"]  # the 1.4 factors on x and y

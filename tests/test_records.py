@@ -19,7 +19,7 @@ from ridecomfort_mj import cli
 from ridecomfort_mj.errors import ParameterError
 from ridecomfort_mj.io import records
 from ridecomfort_mj.metrics import iso2631, locations, octave
-from ridecomfort_mj.metrics.weighting import frequency_response
+from ridecomfort_mj.metrics.weighting import analog_response
 from ridecomfort_mj.passenger import measured_input
 
 G = records.STANDARD_GRAVITY
@@ -91,12 +91,12 @@ def test_known_answers_and_every_form_gives_the_same_numbers(tmp_path):
     write_csv(si, t, cols, {})
     base = evaluate(tmp_path, "si", si)
     # known answers: Wk at 5 Hz on the seat z sine (noise adds 0.05²), SEAT = 50 % exactly
-    wk = abs(frequency_response("Wk", 5.0))
+    wk = abs(analog_response("Wk", 5.0))
     assert base["seat_pad"]["per_axis"]["az"]["a_w_rms"] == pytest.approx(
         wk * math.hypot(0.8 / math.sqrt(2), 0.05 * 0.8), rel=2e-2
     )
     assert base["seat"]["z"]["seat_rms_percent"] == pytest.approx(50.0, rel=2e-2)
-    wc = abs(frequency_response("Wc", 2.0))
+    wc = abs(analog_response("Wc", 2.0))
     assert base["seat_back"]["per_axis"]["x"]["a_w_rms"] == pytest.approx(
         wc * 0.5 / math.sqrt(2), rel=1e-2
     )

@@ -147,7 +147,7 @@ def _db(x):
 def test_analog_definition_reproduces_iso2631_table(name, f, v):
     """|W(j2πf)| equals the printed ISO 2631-1 factor within its rounding."""
     expected = float(v) / 1000.0
-    got = abs(wt.frequency_response(name, float(f)))
+    got = abs(wt.analog_response(name, float(f)))
     tol = _half_unit(v) / float(v) + TABLE_SLACK
     assert got == pytest.approx(expected, rel=tol), (
         f"{name} at {f} Hz: {_db(got / expected):+.3f} dB"
@@ -169,7 +169,7 @@ def test_table_misprints(name, f):
             [math.log(vals[i - 1]), math.log(vals[i + 1])],
         )
     )
-    formula = abs(wt.frequency_response(name, x))
+    formula = abs(wt.analog_response(name, x))
     printed = vals[i]
     assert abs(_db(printed / formula)) > 0.4
     assert abs(_db(formula / interp)) < abs(_db(printed / interp))
@@ -181,7 +181,7 @@ def test_table_agreement_summary():
     for name, f, v in TABLE_ROWS:
         if (name, f) in MISPRINTS:
             continue
-        d = abs(_db(abs(wt.frequency_response(name, float(f))) / (float(v) / 1000)))
+        d = abs(_db(abs(wt.analog_response(name, float(f))) / (float(v) / 1000)))
         worst[name] = max(worst.get(name, 0.0), d)
     # Measured: Wk 0.024, Wd 0.053, Wf 0.079 (a 2-digit entry), Wc 0.034, We 0.031, Wj 0.032.
     assert max(worst.values()) < 0.1, worst
@@ -200,7 +200,7 @@ def _steady_state_error(name, fs, f, method, variant="iso", amplitude=1.7):
     t = np.arange(int(T * fs)) / fs
     x = amplitude * np.sin(2 * np.pi * f * t)
     y = wt.apply_weighting(x, fs, name, variant=variant, method=method, remove_mean=False)
-    H = wt.frequency_response(w, f)
+    H = wt.analog_response(w, f)
     ref = amplitude * abs(H) * np.sin(2 * np.pi * f * t + np.angle(H))
     keep = (t >= settle) & (t <= t[-1] - _edge(w, fs))
     rms_ratio = np.sqrt(np.mean(y[keep] ** 2) / np.mean(ref[keep] ** 2))
@@ -246,7 +246,7 @@ IIR_LIMITS = {1000.0: (0.13, 1.3), 2000.0: (0.035, 0.35), 4000.0: (0.009, 0.09)}
 def test_iir_method_within_limits(name, fs):
     f = 10 ** (np.arange(-3, 20) / 10)  # 0.5 ... 80 Hz, one-third octaves
     hd = wt.digital_response(name, f, fs)
-    ha = wt.frequency_response(name, f)
+    ha = wt.analog_response(name, f)
     db_lim, deg_lim = IIR_LIMITS[fs]
     assert np.max(np.abs(_db(np.abs(hd) / np.abs(ha)))) < db_lim
     assert np.max(np.abs(np.angle(hd / ha, deg=True))) < deg_lim
@@ -255,7 +255,7 @@ def test_iir_method_within_limits(name, fs):
 def test_iir_time_domain_matches_its_response():
     _err, ratio = _steady_state_error("Wk", 1000.0, 8.0, "iir")
     hd = abs(wt.digital_response("Wk", [8.0], 1000.0)[0])
-    ha = abs(wt.frequency_response("Wk", 8.0))
+    ha = abs(wt.analog_response("Wk", 8.0))
     assert ratio == pytest.approx(hd / ha, rel=1e-4)
 
 
@@ -278,7 +278,7 @@ def _steady_state_error_fmax():
     fs, f, A = 100.0, 6.3, 1.0
     t = np.arange(int(20 * fs)) / fs
     y = wt.apply_weighting(A * np.sin(2 * np.pi * f * t), fs, "Wk", f_max=40.0, remove_mean=False)
-    H = wt.frequency_response("Wk", f)
+    H = wt.analog_response("Wk", f)
     ref = A * abs(H) * np.sin(2 * np.pi * f * t + np.angle(H))
     keep = (t > 10) & (t < t[-1] - 5.0 / (fs / 2 - 40.0))
     return float(np.max(np.abs(y[keep] - ref[keep])) / abs(H)), None
@@ -291,7 +291,7 @@ def test_fft_method_record_end_artifact_is_bounded():
     w = wt.get_weighting("Wk")
     t = np.arange(int(20 * fs)) / fs
     y = wt.apply_weighting(A * np.sin(2 * np.pi * f * t), fs, "Wk", remove_mean=False)
-    H = wt.frequency_response(w, f)
+    H = wt.analog_response(w, f)
     ref = A * abs(H) * np.sin(2 * np.pi * f * t + np.angle(H))
     tail = t > 10
     assert np.max(np.abs(y[tail] - ref[tail])) < 0.02 * abs(H)
@@ -317,7 +317,7 @@ def test_causal_start_from_rest_and_mean_removal():
 def test_bs6841_wb_equals_iso8041_wb_and_low_frequency_gain():
     f = np.logspace(-1, 2.5, 50)
     assert np.allclose(
-        wt.frequency_response("Wb", f, "bs6841"), wt.frequency_response("Wb", f, "iso")
+        wt.analog_response("Wb", f, "bs6841"), wt.analog_response("Wb", f, "iso")
     )
     # BS 6841 states K = 0.4 as the gain below the upward step: W(f)/(Hh Hl Ht) -> 0.4
     w = wt.get_weighting("Wb")
@@ -326,7 +326,7 @@ def test_bs6841_wb_equals_iso8041_wb_and_low_frequency_gain():
 
 def test_bs6841_wf_is_1024_times_iso_wf():
     f = np.logspace(-2, 0.6, 30)
-    r = np.abs(wt.frequency_response("Wf", f, "bs6841") / wt.frequency_response("Wf", f, "iso"))
+    r = np.abs(wt.analog_response("Wf", f, "bs6841") / wt.analog_response("Wf", f, "iso"))
     assert np.allclose(r, 1.024)
 
 
@@ -334,25 +334,25 @@ def test_dissertation_forms_differ_as_documented():
     """Eq. 74 Wk: +0.26 dB below 1 Hz (f6 3.3 vs 3.35 Hz); Eq. 76 Wb: −0.21 dB (no K)."""
     low = np.array([0.5, 0.63, 0.8, 1.0])
     d_wk = _db(
-        np.abs(wt.frequency_response("Wk", low, "dissertation") / wt.frequency_response("Wk", low))
+        np.abs(wt.analog_response("Wk", low, "dissertation") / wt.analog_response("Wk", low))
     )
     assert np.allclose(d_wk, _db((3.35 / 3.3) ** 2), atol=0.03)
     band = 10 ** (np.arange(-3, 20) / 10)
     d_all = _db(
         np.abs(
-            wt.frequency_response("Wk", band, "dissertation") / wt.frequency_response("Wk", band)
+            wt.analog_response("Wk", band, "dissertation") / wt.analog_response("Wk", band)
         )
     )
     assert np.max(np.abs(d_all)) < 0.3
     d_wb = _db(
         np.abs(
-            wt.frequency_response("Wb", band, "dissertation") / wt.frequency_response("Wb", band)
+            wt.analog_response("Wb", band, "dissertation") / wt.analog_response("Wb", band)
         )
     )
     assert np.max(np.abs(d_wb - _db(1 / 1.024))) < 0.12
     d_wd = _db(
         np.abs(
-            wt.frequency_response("Wd", band, "dissertation") / wt.frequency_response("Wd", band)
+            wt.analog_response("Wd", band, "dissertation") / wt.analog_response("Wd", band)
         )
     )
     assert np.max(np.abs(d_wd)) < 0.02
@@ -360,8 +360,8 @@ def test_dissertation_forms_differ_as_documented():
 
 def test_weighting_structure():
     """Zero gain at DC, the Wk plateau of ~1.05 near 6.3 Hz, −40 dB/decade roll-off above f2."""
-    assert abs(wt.frequency_response("Wk", 1e-6)) < 1e-9
-    assert abs(wt.frequency_response("Wk", 6.3)) == pytest.approx(1.054, rel=0.005)
-    r = abs(wt.frequency_response("Wd", 4000.0)) / abs(wt.frequency_response("Wd", 400.0))
+    assert abs(wt.analog_response("Wk", 1e-6)) < 1e-9
+    assert abs(wt.analog_response("Wk", 6.3)) == pytest.approx(1.054, rel=0.005)
+    r = abs(wt.analog_response("Wd", 4000.0)) / abs(wt.analog_response("Wd", 400.0))
     # Wd above 100 Hz: 1/f from the a-v transition times 1/f² from the low pass: −60 dB/dec
     assert _db(r) == pytest.approx(-60.0, abs=0.5)

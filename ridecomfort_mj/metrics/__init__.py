@@ -3,7 +3,7 @@
 Submodules (import them directly; nothing heavy happens at import):
 
 * :mod:`~ridecomfort_mj.metrics.weighting` — ``apply_weighting(x, fs, "Wk", variant="iso")``,
-  ``frequency_response``, ``digital_sos``, ``get_weighting``; variants ``"iso"``,
+  ``analog_response``, ``digital_sos``, ``get_weighting``; variants ``"iso"``,
   ``"bs6841"``, ``"dissertation"`` (spec Eq. 74/76).
 * :mod:`~ridecomfort_mj.metrics.iso2631` — ``weighted_rms``, ``running_rms``, ``mtvv``,
   ``vdv``, ``crest_factor``, ``msdv``, ``vibration_total_value`` and the factor tables,

@@ -85,7 +85,7 @@ def weighted_signals(
     >>> fs = 400.0
     >>> t = np.arange(0.0, 10.0, 1.0 / fs)
     >>> z = bs6841.weighted_signals({"z": np.sin(2 * np.pi * 5.0 * t)}, fs)["z"]
-    >>> gain = abs(weighting.frequency_response("Wb", [5.0], "bs6841")[0])
+    >>> gain = abs(weighting.analog_response("Wb", [5.0], "bs6841")[0])
     >>> round(float(np.sqrt(np.mean(z[800:] ** 2))), 3), round(float(gain / np.sqrt(2)), 3)
     (0.725, 0.725)
     """

@@ -539,7 +539,7 @@ def get_weighting(name: str | Weighting, variant: str = "iso") -> Weighting:
     return table[name]
 
 
-def frequency_response(weighting: str | Weighting, f, variant: str = "iso") -> np.ndarray:
+def analog_response(weighting: str | Weighting, f, variant: str = "iso") -> np.ndarray:
     """Complex analog response W(j 2π f).
 
     Parameters
@@ -565,9 +565,9 @@ def frequency_response(weighting: str | Weighting, f, variant: str = "iso") -> n
 
     >>> import numpy as np
     >>> from ridecomfort_mj.metrics import weighting
-    >>> np.abs(weighting.frequency_response("Wk", [1.0, 5.0, 16.0])).round(3)
+    >>> np.abs(weighting.analog_response("Wk", [1.0, 5.0, 16.0])).round(3)
     array([0.482, 1.039, 0.769])
-    >>> np.abs(weighting.frequency_response("Wd", [1.0, 8.0])).round(3)
+    >>> np.abs(weighting.analog_response("Wd", [1.0, 8.0])).round(3)
     array([1.011, 0.253])
     """
     w = get_weighting(weighting, variant)
@@ -793,7 +793,7 @@ def apply_weighting(
     nfft = sp_fft.next_fast_len(n + pad, real=True)
     spectrum = sp_fft.rfft(x, nfft)
     f = sp_fft.rfftfreq(nfft, d=1.0 / fs)
-    h = frequency_response(w, f) * nyquist_taper(f, fs, w.band[1] if f_max is None else f_max)
+    h = analog_response(w, f) * nyquist_taper(f, fs, w.band[1] if f_max is None else f_max)
     return sp_fft.irfft(spectrum * h, nfft)[:n]
 
 

@@ -17,7 +17,7 @@ def weighting_figure(names=("Wk", "Wd", "Wf", "Wc", "We", "Wj"), variants=("iso"
     for v in variants:
         for n in names:
             try:
-                H = weighting.frequency_response(n, f, variant=v)
+                H = weighting.analog_response(n, f, variant=v)
             except ValueError:
                 continue
             ax.loglog(f, np.abs(H), styles.get(v, "-"), lw=1.6, label=f"{n} ({v})")
