@@ -25,7 +25,7 @@ def main(out, quick=False):
         f"{eq.residual:.1e} N ({pm.params.equilibrium}; smallest tangent eigenvalue "
         f"{eq.stiffness_eigenvalues[0]:.1f})",
     )
-    tr = T.transmissibility(pm, n_nonlinear=6 if quick else 16)
+    tr = T.model_transmissibility(pm, n_nonlinear=6 if quick else 16)
     am = T.validation(pm, tr)["apparent_mass"]
     rep.compare(
         "apparent-mass peak",

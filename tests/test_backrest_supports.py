@@ -228,7 +228,7 @@ def test_the_default_meets_the_evidence_it_was_chosen_by(open_pad):
     f = T.default_frequencies(160)
     peaks = {}
     for name, p in (("default", pm), ("open", open_pad)):
-        peaks[name] = T.peak(f, np.asarray(T.apparent_mass(p, f)["normalised"]))[0]
+        peaks[name] = T.peak(f, np.asarray(T.model_apparent_mass(p, f)["normalised"]))[0]
     rng = human_data.APPARENT_MASS_PEAK_FREQUENCY_HZ
     assert human_data.in_range(peaks["default"], rng)
     assert not human_data.in_range(peaks["open"], rng)

@@ -139,10 +139,10 @@ def test_apparent_mass_tends_to_the_static_mass_and_the_default_is_nearer_the_hu
     dist, head = {}, {}
     for name in (passenger.DEFAULT_PRESET, passenger.LEGACY_PRESET):
         pm_ = passenger.load(name)
-        am = T.apparent_mass(pm_, f)
+        am = T.model_apparent_mass(pm_, f)
         assert am["normalised"][0] == pytest.approx(1.0, abs=0.01), name
         ff = T.default_frequencies()
-        a = T.apparent_mass(pm_, ff)
+        a = T.model_apparent_mass(pm_, ff)
         pf, _ = T.peak(ff, np.asarray(a["normalised"]))
         dist[name] = max(rng.low - pf, pf - rng.high, 0.0)
         head[name] = T.peak(

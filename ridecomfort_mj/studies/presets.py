@@ -148,7 +148,7 @@ def preset_evidence(
     for ch in T.CHANNELS:
         f, mag = T.peak(freqs, H[ch])
         peaks[ch] = {"peak_frequency_hz": f, "peak_magnitude": mag}
-    am = T.apparent_mass(pm, freqs)
+    am = T.model_apparent_mass(pm, freqs)
     am_f, am_n = T.peak(freqs, np.asarray(am["normalised"]))
     say("disc ranking (Chapter 2)")
     ranking = disc_ranking(pm)

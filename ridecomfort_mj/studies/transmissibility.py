@@ -1,6 +1,6 @@
 """Passenger validation studies of Sections 2.8-2.9 (Figs. 13-17).
 
-* :func:`transmissibility` — vertical seat -> L5, L3, head (and head fore-aft) vibration
+* :func:`model_transmissibility` — vertical seat -> L5, L3, head (and head fore-aft) vibration
   transmissibility, from the linearized model and from small-amplitude nonlinear sine
   sweeps (Fig. 13).
 * :func:`disc_frequency_responses` — non-dimensional disc-deflection responses to heave,
@@ -174,7 +174,7 @@ def peak(freqs: np.ndarray, H: np.ndarray) -> tuple[float, float]:
     return float(freqs[i]), float(mag[i])
 
 
-def transmissibility(
+def model_transmissibility(
     pm: psg.PassengerModel | None = None,
     *,
     freqs=None,
@@ -229,7 +229,7 @@ def _state_response(A, B, C, D, freqs) -> np.ndarray:
     )
 
 
-def apparent_mass(pm: psg.PassengerModel, freqs: np.ndarray) -> dict:
+def model_apparent_mass(pm: psg.PassengerModel, freqs: np.ndarray) -> dict:
     """Seated vertical apparent mass M(f) = F_z(f) / a_seat(f) of the passenger [kg].
 
     F_z is the vertical dynamic force the seat cushion puts into the body, Σ m_i a_z,i
@@ -308,7 +308,7 @@ def validation(pm: psg.PassengerModel, tr: dict, freqs=None) -> dict:
             "damping_ratio": None if near is None else near["damping_ratio"],
             "mode_frequency_hz": None if near is None else near["frequency_hz"],
         }
-    am = apparent_mass(pm, freqs)
+    am = model_apparent_mass(pm, freqs)
     pf, pn = peak(freqs, np.asarray(am["normalised"]))
     am.update(peak_frequency_hz=pf, peak_normalised=pn)
     am["in_published_peak_frequency_range"] = human_data.in_range(
@@ -493,7 +493,7 @@ class TransmissibilityResult(Result):
     json_name: ClassVar[str] = "transmissibility_study.json"
 
     transmissibility: dict[str, Any] = value(
-        unit="", doc=":func:`transmissibility`: |T| [1], phase [deg], peaks [Hz]"
+        unit="", doc=":func:`model_transmissibility`: |T| [1], phase [deg], peaks [Hz]"
     )
     disc_responses: dict[str, Any] = value(unit="", doc=":func:`disc_frequency_responses`")
     heave_impulse: dict[str, Any] = value(unit="", doc=":func:`heave_impulse`: t [s], [m]")
@@ -604,7 +604,7 @@ def run(
     stage("static equilibrium")
     pm = psg.load(params)
     eq = pm.solved_equilibrium()
-    tr = transmissibility(pm, n_nonlinear=n_nonlinear, progress=stage("nonlinear sine runs"))
+    tr = model_transmissibility(pm, n_nonlinear=n_nonlinear, progress=stage("nonlinear sine runs"))
     stage("disc responses")
     disc = disc_frequency_responses(pm)
     stage("heave impulse")
