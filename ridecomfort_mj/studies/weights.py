@@ -24,6 +24,20 @@ Where the spec is silent (assumed, configurable):
 Each run raises :class:`~ridecomfort_mj.studies.runner.DivergenceError` on MuJoCo
 warnings in the car, non-finite signals, or a disc deflection beyond
 :data:`DEFLECTION_LIMITS`.
+
+Stepper and executor (issue 21, docs/speed.md "One-process weight batches")
+--------------------------------------------------------------------------
+The passenger is stepped by RK4 at the model's step (``stepper="rk4"``) or by the
+exponential-Euler stepper at :data:`ETD_TIMESTEP` (``"etd"``). ``"auto"`` (default) runs
+:func:`stepper_check` (ETD against RK4 at h / 8 on the study's own road: its class and
+PSD scale, a :data:`STEPPER_CHECK_DURATION` s record) and takes ETD only if it passes
+(largest change <= 0.3 %), RK4 otherwise. The runs are keyed by the resolved stepper, so
+RK4 and ETD runs never mix in a run folder. The default executor ``backend="batch"`` is
+one process: the cars of :data:`BATCH_SIZE` runs at a time through
+:func:`ridecomfort_mj.vehicle.run_many` (one ``mujoco.rollout`` call on threads, each car
+bit-identical to :func:`ridecomfort_mj.vehicle.run`), then their passengers one by one;
+the process pool and Dask (``"processes"``, ``"dask"``, ``scheduler=``) stay for
+clusters and give the same numbers.
 """
 
 from __future__ import annotations
@@ -32,16 +46,27 @@ import dataclasses
 import functools
 import json
 import math
-from collections.abc import Callable
+import time
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any, ClassVar
 
-import numpy as np
-
+from ridecomfort_mj import passenger, scene, vehicle
 from ridecomfort_mj import road as road_mod
+from ridecomfort_mj.errors import DivergenceError
+from ridecomfort_mj.io import dataclass_from_dict
+from ridecomfort_mj.metrics import arc
 from ridecomfort_mj.passenger.model import DEFAULT_NECK_READING, NECK_READINGS, neck_deflections
-from ridecomfort_mj.passenger.parameters import DEFAULT_PRESET, passenger_preset
+from ridecomfort_mj.passenger.parameters import (
+    DEFAULT_PRESET,
+    PassengerParameters,
+    passenger_preset,
+)
+from ridecomfort_mj.plotting import weights as weights_plot
+from ridecomfort_mj.results import Result, value
 from ridecomfort_mj.studies import runner
+from ridecomfort_mj.studies import timestep as timestep_check
 
 STUDY = "weights"
 #: Modules a worker process imports before its first run (see runner._preload_of).
@@ -53,6 +78,20 @@ ROAD_CLASSES = road_mod.ISO8608_CLASSES
 #: Tables 10-11), so 10 mm of axial compression (or extension), 50 mm of shear or 1 rad of
 #: bending lies outside anything the small-motion disc model can describe.
 DEFLECTION_LIMITS = {"axial": 0.010, "shear": 0.050, "rotary": 1.0}
+#: Passenger steppers of the study (module docstring).
+STEPPERS = ("auto", "rk4", "etd")
+#: ETD step [s]: 2 ms, where ETD stays within 0.25 % of RK4 at h / 8 on classes A-D
+#: (docs/speed.md section 6; 152x real time in the issue's C prototype).
+ETD_TIMESTEP = 2e-3
+#: Record of the stepper check [s]: the 6 s of docs/speed.md's validation table.
+STEPPER_CHECK_DURATION = 6.0
+#: Seed of the stepper check's road (any seed draws the same G_d(n0); the phases differ).
+STEPPER_CHECK_SEED = 0
+#: Executors of :func:`run`: the one-process batch and the runner's backends.
+BACKENDS = ("batch", *runner.BACKENDS)
+#: Runs whose cars go through one ``vehicle.run_many`` call (assumed: enough to keep two
+#: rollout threads busy, few enough that the car records of a batch stay ~100 MB).
+BATCH_SIZE = 8
 
 
 @dataclass(frozen=True)
@@ -73,6 +112,11 @@ class WeightsParameters:
     #: reading of the neck's deflections (ARC's Neck terms): "interface" (the spec's,
     #: between the Table 11 interface points) or "joint" (the chain's joint coordinates)
     neck_deflection: str = DEFAULT_NECK_READING
+    #: passenger stepper: "auto" (ETD where :func:`stepper_check` passes, else RK4),
+    #: "rk4" (the model's step) or "etd" (module docstring)
+    stepper: str = "auto"
+    #: ETD step [s] (None: :data:`ETD_TIMESTEP`); not used by RK4
+    timestep: float | None = None
 
     def validate(self) -> WeightsParameters:
         """Check every field (raises StudyInputError saying what is allowed); returns self."""
@@ -113,6 +157,19 @@ class WeightsParameters:
                 f"neck_deflection must be one of {', '.join(NECK_READINGS)}, "
                 f"got {self.neck_deflection!r}"
             )
+        if self.stepper not in STEPPERS:
+            raise runner.StudyInputError(
+                f"stepper must be one of {', '.join(STEPPERS)}, got {self.stepper!r}"
+            )
+        if self.timestep is not None and not (
+            isinstance(self.timestep, (int, float))
+            and math.isfinite(self.timestep)
+            and 0 < self.timestep <= 0.01
+        ):
+            raise runner.StudyInputError(
+                f"timestep must be a number of seconds in (0, 0.01] (the ETD step), "
+                f"got {self.timestep!r}"
+            )
         passenger_parameters(self.passenger)  # ParameterError listing the valid presets
         vehicle_parameters(self.vehicle)
         return dataclasses.replace(
@@ -121,6 +178,7 @@ class WeightsParameters:
             duration=float(self.duration),
             road_class=str(self.road_class).upper(),
             psd_scale=float(self.psd_scale),
+            timestep=None if self.timestep is None else float(self.timestep),
         )
 
 
@@ -153,9 +211,6 @@ def scaled_iso8608(road_class: str, length: float, *, seed: int, psd_scale: floa
 def passenger_parameters(spec: str | dict = DEFAULT_PRESET):
     """The PassengerParameters of a study's ``passenger`` field: a preset name or the
     fields of a PassengerParameters (ParameterError for an unknown name or field)."""
-    from ridecomfort_mj.io import dataclass_from_dict
-    from ridecomfort_mj.passenger.parameters import PassengerParameters
-
     if isinstance(spec, dict):
         return dataclass_from_dict(PassengerParameters, spec)
     return passenger_preset(spec)
@@ -163,9 +218,6 @@ def passenger_parameters(spec: str | dict = DEFAULT_PRESET):
 
 def vehicle_parameters(spec: dict | None = None):
     """The VehicleParameters of a study's ``vehicle`` field (None: Table 13)."""
-    from ridecomfort_mj import vehicle
-    from ridecomfort_mj.io import dataclass_from_dict
-
     return (
         vehicle.VehicleParameters()
         if spec is None
@@ -175,8 +227,6 @@ def vehicle_parameters(spec: dict | None = None):
 
 @functools.lru_cache(maxsize=4)
 def _passenger_model(key: str):
-    from ridecomfort_mj import passenger
-
     return passenger.load(passenger_parameters(json.loads(key)))
 
 
@@ -186,14 +236,8 @@ def passenger_model(spec: str | dict = DEFAULT_PRESET):
     return _passenger_model(json.dumps(spec, sort_keys=True))
 
 
-def car_run(road, *, speed: float, duration: float, vehicle_spec: dict | None = None):
-    """Car alone over `road` (`vehicle_spec`: see :func:`vehicle_parameters`);
-    DivergenceError on MuJoCo warnings or non-finite signals."""
-    from ridecomfort_mj import vehicle
-
-    # vehicle.run checks MuJoCo's warnings after every chunk (DivergenceError); without a
-    # per-step hook it steps in C (mujoco.rollout with the native tyre callback)
-    car = vehicle.run(road, speed=speed, duration=duration, params=vehicle_parameters(vehicle_spec))
+def check_car(car) -> None:
+    """DivergenceError if a car run's signals are not finite."""
     runner.check_signals(
         {
             "cg_acc": car.cg_acc,
@@ -203,15 +247,38 @@ def car_run(road, *, speed: float, duration: float, vehicle_spec: dict | None = 
         t=car.t,
         what="car signal",
     )
+
+
+def car_run(road, *, speed: float, duration: float, vehicle_spec: dict | None = None):
+    """Car alone over `road` (`vehicle_spec`: see :func:`vehicle_parameters`);
+    DivergenceError on MuJoCo warnings or non-finite signals."""
+    # vehicle.run checks MuJoCo's warnings after every chunk (DivergenceError); without a
+    # per-step hook it steps in C (mujoco.rollout with the native tyre callback)
+    car = vehicle.run(road, speed=speed, duration=duration, params=vehicle_parameters(vehicle_spec))
+    check_car(car)
     return car
 
 
-def passenger_run(car, seat: str, preset: str | dict = DEFAULT_PRESET):
-    """One-way passenger run from a car run; DivergenceError on non-finite or runaway."""
-    from ridecomfort_mj import passenger, scene
+def stepper_options(stepper: str = "rk4", timestep: float | None = None) -> dict:
+    """The keyword arguments of ``passenger.drive`` for a resolved stepper ("rk4": none,
+    so the call is the RK4 one of before; "etd": ``stepper`` and ``timestep``)."""
+    if stepper == "rk4":
+        return {}
+    return {"stepper": stepper, "timestep": ETD_TIMESTEP if timestep is None else timestep}
 
+
+def passenger_run(
+    car,
+    seat: str,
+    preset: str | dict = DEFAULT_PRESET,
+    *,
+    stepper: str = "rk4",
+    timestep: float | None = None,
+):
+    """One-way passenger run from a car run, stepped by `stepper` ("rk4" or "etd" at
+    `timestep` [s], see :func:`stepper_options`); DivergenceError on non-finite or runaway."""
     pm = passenger_model(preset)
-    dr = scene.run_one_way(pm, car, seat)
+    dr = scene.run_one_way(pm, car, seat, **stepper_options(stepper, timestep))
     defl = {
         f"{d}_{k}": dr.signals[f"{d}_{k}"]
         for d in passenger.DISCS
@@ -222,29 +289,128 @@ def passenger_run(car, seat: str, preset: str | dict = DEFAULT_PRESET):
     return pm, dr
 
 
+def study_road(p: WeightsParameters, seed: int, duration: float | None = None):
+    """The seeded road of one run (long enough for `duration` [s], default the run's)."""
+    d = p.duration if duration is None else duration
+    length = vehicle.required_road_length(p.speed, d, vehicle_parameters(p.vehicle))
+    return scaled_iso8608(p.road_class, length, seed=seed, psd_scale=p.psd_scale)
+
+
+def _resolved(p: WeightsParameters) -> tuple[str, float | None]:
+    """(stepper, timestep) of resolved parameters ("auto" is resolved by :func:`run`)."""
+    if p.stepper == "auto":
+        raise runner.StudyInputError(
+            'stepper "auto" is resolved by weights.run (stepper_check); a run needs "rk4" or "etd"'
+        )
+    return p.stepper, p.timestep
+
+
 def ride(p: WeightsParameters, seed: int):
     """Road (seeded), car, one-way passenger: returns (road, car run, passenger model, driven
     run)."""
-    from ridecomfort_mj import vehicle
-
-    length = vehicle.required_road_length(p.speed, p.duration, vehicle_parameters(p.vehicle))
-    road = scaled_iso8608(p.road_class, length, seed=seed, psd_scale=p.psd_scale)
+    stepper, h = _resolved(p)
+    road = study_road(p, seed)
     car = car_run(road, speed=p.speed, duration=p.duration, vehicle_spec=p.vehicle)
-    pm, dr = passenger_run(car, p.seat, p.passenger)
+    pm, dr = passenger_run(car, p.seat, p.passenger, stepper=stepper, timestep=h)
     return road, car, pm, dr
 
 
 # ---------------------------------------------------------------------------------------
-# the study
+# the stepper check
 # ---------------------------------------------------------------------------------------
 
 
-def weights_run(params: dict, index: int, seed: int) -> dict:
-    """One run of the study (runner entry point): energies, weights, minimum term."""
-    from ridecomfort_mj.metrics import arc
+@functools.lru_cache(maxsize=8)
+def _stepper_check(key: str, h: float) -> timestep_check.Convergence:
+    p = WeightsParameters(**json.loads(key))
+    road = study_road(p, STEPPER_CHECK_SEED, STEPPER_CHECK_DURATION)
+    label = f"weights: ETD on {road.name}, {p.seat} seat, {STEPPER_CHECK_DURATION:g} s"
+    try:
+        car = car_run(road, speed=p.speed, duration=STEPPER_CHECK_DURATION, vehicle_spec=p.vehicle)
+        st = scene.seat_motion(car, p.seat)
+        inp = passenger.SeatTrackInput(st.t - st.t[0], st.W_s, st.U_s, st.omega_p)
+        return timestep_check.check_stepper_against_reference(
+            h, inp, passenger_model(p.passenger), stepper="etd", label=label
+        )
+    except DivergenceError as exc:  # the car or the RK4 reference diverged
+        return timestep_check.Convergence(
+            label, h, h / timestep_check.ETD_REFERENCE_DIVISOR, {}, diverged=str(exc)
+        )
 
-    p = WeightsParameters(**params)
-    road, _car, pm, dr = ride(p, seed)
+
+def stepper_check(p: WeightsParameters, timestep: float = ETD_TIMESTEP):
+    """ETD at `timestep` [s] against RK4 at `timestep` / 8 on the study's own road.
+
+    The road is the study's (its class times its PSD scale: every run draws this
+    G_d(n0), only the phases differ), seed :data:`STEPPER_CHECK_SEED`, a
+    :data:`STEPPER_CHECK_DURATION` s record at the study's speed, seat, passenger and
+    vehicle (:func:`ridecomfort_mj.studies.timestep.check_stepper_against_reference`:
+    ARC, the 24 disc r.m.s. and two a_w, after 1 s). Computed once per process and
+    conditions.
+
+    Parameters
+    ----------
+    p : WeightsParameters
+    timestep : float
+        The ETD step [s].
+
+    Returns
+    -------
+    ridecomfort_mj.studies.timestep.Convergence
+        ``.passes`` when the largest change is below 0.3 %; ``.diverged`` names a failure.
+    """
+    p = p.validate()
+    fields = dataclasses.asdict(dataclasses.replace(p, stepper="rk4", timestep=None))
+    return _stepper_check(json.dumps(fields, sort_keys=True), float(timestep))
+
+
+def resolve_stepper(p: WeightsParameters) -> tuple[WeightsParameters, dict]:
+    """`p` with its stepper resolved ("auto" -> "etd" if :func:`stepper_check` passes, else
+    "rk4"), and the JSON record of the choice (``weights.json`` key ``stepper``).
+
+    Parameters
+    ----------
+    p : WeightsParameters
+
+    Returns
+    -------
+    (WeightsParameters, dict)
+        Parameters with stepper "rk4" (timestep None) or "etd" (its timestep), and
+        ``{"stepper", "timestep_s", "chosen_by", "check"}``.
+    """
+    p = p.validate()
+    if p.stepper == "rk4":
+        h_rk4 = float(passenger_model(p.passenger).model.opt.timestep)
+        return dataclasses.replace(p, timestep=None), {
+            "stepper": "rk4",
+            "timestep_s": h_rk4,
+            "chosen_by": "option",
+            "check": None,
+        }
+    h = ETD_TIMESTEP if p.timestep is None else p.timestep
+    check = stepper_check(p, h)
+    use_etd = p.stepper == "etd" or check.passes
+    chosen = "etd" if use_etd else "rk4"
+    q = dataclasses.replace(p, stepper=chosen, timestep=h if use_etd else None)
+    return q, {
+        "stepper": chosen,
+        "timestep_s": h if use_etd else float(passenger_model(p.passenger).model.opt.timestep),
+        "chosen_by": "option" if p.stepper == "etd" else "check",
+        "check": check.to_json(),
+    }
+
+
+# ---------------------------------------------------------------------------------------
+# the runs: one at a time (runner backends) or in batches (one process)
+# ---------------------------------------------------------------------------------------
+
+
+def run_value(p: WeightsParameters, road, car, seed: int) -> dict:
+    """What one run stores, from its road (seeded `seed`) and car run: energies, weights,
+    minimum term."""
+    check_car(car)
+    stepper, h = _resolved(p)
+    pm, dr = passenger_run(car, p.seat, p.passenger, stepper=stepper, timestep=h)
     signals, q0 = neck_deflections(pm.model, dr.signals, pm.q0, p.neck_deflection)
     e = arc.energies(dr.t, signals, q0, names=arc.ARC_TERMS_9)
     w, k_min = arc.arc_weights(e)
@@ -259,10 +425,112 @@ def weights_run(params: dict, index: int, seed: int) -> dict:
     }
 
 
+def weights_run(params: dict, index: int, seed: int) -> dict:
+    """One run of the study (runner entry point): energies, weights, minimum term."""
+    p = WeightsParameters(**params)
+    _resolved(p)
+    road = study_road(p, seed)
+    car = car_run(road, speed=p.speed, duration=p.duration, vehicle_spec=p.vehicle)
+    return run_value(p, road, car, seed)
+
+
+class BatchRuns:
+    """A runner run function (``fn(params, index, seed)``) that computes the cars of
+    :data:`BATCH_SIZE` pending runs at a time through ``vehicle.run_many`` (bit-identical
+    to ``vehicle.run``) and each passenger when its run is asked for.
+
+    If a batch's rollout fails (a warning or a reset in any of its runs), its cars are
+    made one by one, so that only the failing run fails, with the message of the
+    one-at-a-time path. A batch's car wall time is counted in its first run's file.
+
+    Parameters
+    ----------
+    p : WeightsParameters
+        Resolved parameters (stepper "rk4" or "etd").
+    pending : sequence of (index, seed)
+        The runs to compute, in the order the runner asks for them.
+    nthread : int, optional
+        Rollout threads (``vehicle.run_many``'s default: the usable CPUs).
+    size : int
+        Runs per batch.
+    """
+
+    def __init__(
+        self,
+        p: WeightsParameters,
+        pending: Sequence[tuple[int, int]],
+        *,
+        nthread: int | None = None,
+        size: int = BATCH_SIZE,
+    ):
+        self.p, self.nthread, self.size = p, nthread, max(1, int(size))
+        self.order = [int(i) for i, _ in pending]
+        self.seeds = {int(i): int(s) for i, s in pending}
+        self.cars: dict[int, tuple[Any, Any]] = {}
+        self.n_batches = 0
+
+    def _load(self, index: int) -> None:
+        k = self.order.index(index)
+        chunk = [i for i in self.order[k : k + self.size] if i not in self.cars]
+        p = self.p
+        roads = [study_road(p, self.seeds[i]) for i in chunk]
+        vp = vehicle_parameters(p.vehicle)
+        try:
+            cars: list[Any] = vehicle.run_many(
+                roads, speed=p.speed, duration=p.duration, params=vp, nthread=self.nthread
+            )
+        except DivergenceError:
+            cars = []
+            for r in roads:
+                try:
+                    cars.append(
+                        car_run(r, speed=p.speed, duration=p.duration, vehicle_spec=p.vehicle)
+                    )
+                except Exception as exc:  # the run's own failure, raised when it is asked for
+                    cars.append(exc)
+        self.n_batches += 1
+        self.cars.update({i: (r, c) for i, r, c in zip(chunk, roads, cars)})
+
+    def __call__(self, params: dict, index: int, seed: int) -> dict:
+        if seed != self.seeds.get(index):
+            raise runner.StudyInputError(f"run {index}: not a pending run of this batch")
+        if index not in self.cars:
+            self._load(index)
+        road, car = self.cars.pop(index)
+        if isinstance(car, BaseException):
+            raise car
+        return run_value(self.p, road, car, seed)
+
+
+def pending_runs(
+    p: WeightsParameters, n_runs: int, *, seed: int, out: str | Path, retry_failed: bool = False
+) -> list[tuple[int, int]]:
+    """(index, seed) of the runs that have no valid result file in `out` (those the
+    runner will compute), by the runner's keys and checks."""
+    params = json.loads(runner.canonical_json(dataclasses.asdict(p)))
+    code = runner.code_version()
+    runs_dir = Path(out) / runner.RUNS_DIR
+    todo = []
+    for i in range(n_runs):
+        s = runner.run_seed(seed, i)
+        path = runs_dir / f"{runner.run_key(STUDY, params, i, s, code)}.json"
+        try:
+            rec = runner.read_run_file(path, study=STUDY, params=params, index=i, seed=s, code=code)
+        except (OSError, ValueError):
+            todo.append((i, s))
+            continue
+        if rec["status"] == "failed" and retry_failed:
+            todo.append((i, s))
+    return todo
+
+
+# ---------------------------------------------------------------------------------------
+# the result
+# ---------------------------------------------------------------------------------------
+
+
 def summarize(result: runner.StudyResult) -> dict:
     """Statistics of the weights over the successful runs (the Table 17 layout)."""
-    from ridecomfort_mj.metrics import arc
-
     terms = list(arc.ARC_TERMS_9)
     vals = result.values()
     stats = {k: runner.summary_stats([v["weights"][k] for v in vals]) for k in terms}
@@ -315,88 +583,189 @@ def summarize(result: runner.StudyResult) -> dict:
     }
 
 
+CONDITIONS = {
+    "coupling": "one-way (passenger driven by the car's seat-base motion, spec Ch. 4)",
+    "energies": "Eq. 82 time-domain sums from t = 0, Eq. 83 weights",
+    "spec_sources": "speed: spec Section 3.12 (U_0 = 25 m/s); seat: Chapter 5 (rear right); "
+    "N = 100: Section 4.2.2",
+    "assumed": "road class, duration, seeds: ridecomfort_mj/studies/weights.py docstring",
+}
+
+
+@dataclass(frozen=True, eq=False)
+class WeightsResult(Result):
+    """The weight study (``weights.json``; the keys of before, plus ``stepper``).
+
+    Statistics over the successful runs (Table 17 layout: one entry per ARC term of
+    ``terms``); weights are ratios of energies (Eq. 83), dimensionless.
+    """
+
+    json_name: ClassVar[str] = "weights.json"
+
+    terms: list[str] = value(doc="the nine ARC terms (arc.ARC_TERMS_9)")
+    mean: list[float | None] = value(unit="1", doc="mean weight w_i per term")
+    std: list[float | None] = value(unit="1", doc="sample standard deviation per term")
+    cv_pct: list[float | None] = value(unit="%", doc="coefficient of variation per term")
+    min_energy_term_counts: dict[str, int] = value(unit="1", doc="runs with E*_i the minimum")
+    n_runs: int = value(unit="1")
+    n_used: int = value(unit="1", doc="successful runs, the ones averaged")
+    failed_runs: list[Any] = value(doc="index, seed and error of each failed run")
+    note: str = value()
+    weights_stats: dict[str, Any] = value(unit="1")
+    relative_to_L5S1_axial: dict[str, Any] = value(unit="1", doc="E*_i / E*_L5S1_axial")
+    energies_stats: dict[str, Any] = value(unit="m^2 s, rad^2 s")
+    q0: dict[str, float] | None = value(unit="m, rad", doc="static deflections (Eq. 80)")
+    neck_deflection: str | None = value()
+    per_run: list[Any] = value()
+    complete: bool = value()
+    missing_runs: list[int] = value()
+    parameters: dict[str, Any] = value(doc="WeightsParameters, stepper resolved")
+    seed: int = value()
+    provenance: dict[str, Any] = value()
+    versions: dict[str, Any] = value()
+    conditions: dict[str, Any] = value()
+    stepper: dict[str, Any] = value(doc="the passenger stepper, its step and its check")
+    wall_s_total: float = value(unit="s", doc="wall time of the study call")
+    command: str | None = value(default=None)
+    parameter_files: dict[str, Any] | None = value(default=None)
+
+    def plot(self, folder: str | Path) -> list[Path]:
+        """``weights.png`` (:func:`ridecomfort_mj.plotting.weights.plot_weights`) when a
+        run succeeded; returns the paths written."""
+        if not self.n_used:
+            return []
+        return [weights_plot.plot_weights(self, Path(folder) / "weights.png")]
+
+    def summary(self) -> str:
+        """The console text: the weights table, what was computed and the failures."""
+        prov = self.provenance
+        st = self.stepper
+        lines = [weights_table(self)]
+        lines.append(
+            f"passenger stepper {st['stepper']} at {1e3 * st['timestep_s']:g} ms ({st['chosen_by']}"
+            + (
+                f": ETD vs RK4 at h/8 {100 * st['check']['worst_change']:.3g} % on "
+                f"{st['check']['worst_figure']}"
+                if st.get("check")
+                else ""
+            )
+            + f"); backend {prov['backend']}"
+        )
+        lines.append(
+            f"{prov['n_computed_this_call']} runs computed, {prov['n_reused']} reused, "
+            f"{prov['n_failed']} failed, {len(prov['corrupted_result_files'])} corrupted "
+            f"files recomputed; {self.wall_s_total:.1f} s"
+        )
+        lines += [f"FAILED: {f['error']}" for f in self.failed_runs]
+        return "\n".join(lines)
+
+    @property
+    def exit_code(self) -> int:
+        """1 if a run failed, else 0."""
+        return 1 if self.failed_runs else 0
+
+
+def weights_table(result) -> str:
+    """The weights as a text table: term, mean, std, CV and minimum-energy runs."""
+    head = f"{'term':12s} {'mean':>10s} {'std':>10s} {'CV %':>7s} {'min-E runs':>10s}"
+    lines = [head, "-" * len(head)]
+
+    def f(v, fmt):
+        return format(v, fmt) if v is not None else "-"
+
+    for k, m, s, c in zip(result.terms, result.mean, result.std, result.cv_pct):
+        lines.append(
+            f"{k:12s} {f(m, '10.3f')} {f(s, '10.3f')} {f(c, '7.1f')} "
+            f"{result.min_energy_term_counts[k]:10d}"
+        )
+    return "\n".join(lines)
+
+
+# ---------------------------------------------------------------------------------------
+# the study
+# ---------------------------------------------------------------------------------------
+
+
 def run(
     n_runs: int = 100,
     *,
     out: str | Path,
     seed: int = 0,
     params: WeightsParameters | None = None,
-    backend: str = "processes",
+    backend: str = "batch",
     workers: int | None = None,
     scheduler: str | None = None,
     progress: bool | Callable = False,
     retry_failed: bool = False,
     max_new_runs: int | None = None,
-) -> dict:
-    """Run (or resume) the weight study; returns the ``weights.json`` dict (not written).
+) -> WeightsResult:
+    """Run (or resume) the weight study; returns its result (not written).
 
-    See :func:`ridecomfort_mj.studies.runner.run_study` for the executor arguments.
+    Parameters
+    ----------
+    n_runs : int
+        Number of random roads (>= 1).
+    out : path
+        Study folder: the run files go to ``out/runs/`` and are reused by a later call.
+    seed : int
+        Study seed (run i: :func:`ridecomfort_mj.studies.runner.run_seed`).
+    params : WeightsParameters, optional
+        Conditions (default :class:`WeightsParameters`: the stepper chosen by its check).
+    backend : {"batch", "processes", "dask", "serial"}
+        ``"batch"`` (default): this process, cars in batches through ``vehicle.run_many``
+        on `workers` rollout threads (default the usable CPUs); the others: the runner's
+        (:func:`ridecomfort_mj.studies.runner.run_study`; `workers` processes).
+    workers, scheduler, progress, retry_failed, max_new_runs
+        As :func:`ridecomfort_mj.studies.runner.run_study`.
+
+    Returns
+    -------
+    WeightsResult
     """
-    p = (params or WeightsParameters()).validate()
+    t0 = time.perf_counter()
+    if scheduler is None and backend not in BACKENDS:
+        raise runner.StudyInputError(f"unknown backend {backend!r}; allowed: {', '.join(BACKENDS)}")
+    p, stepper = resolve_stepper(params or WeightsParameters())
+    fn: Callable = weights_run
+    run_backend = backend
+    if backend == "batch" and scheduler is not None:
+        run_backend = "dask"  # a scheduler address: its workers run the study
+    elif backend == "batch":
+        pending = []  # (run_study refuses a bad count or seed)
+        if isinstance(n_runs, int) and not isinstance(n_runs, bool) and n_runs >= 1:
+            if isinstance(seed, int) and not isinstance(seed, bool) and seed >= 0:
+                pending = pending_runs(p, n_runs, seed=seed, out=out, retry_failed=retry_failed)
+        if max_new_runs is not None:
+            pending = pending[: max(0, int(max_new_runs))]
+        fn = BatchRuns(p, pending, nthread=workers)
+        run_backend = "serial"
     res = runner.run_study(
         STUDY,
-        weights_run,
+        fn,
         dataclasses.asdict(p),
         n_runs,
         seed=seed,
         out=out,
-        backend=backend,
-        workers=workers,
+        backend=run_backend,
+        workers=None if run_backend == "serial" else workers,
         scheduler=scheduler,
         progress=progress,
         retry_failed=retry_failed,
         max_new_runs=max_new_runs,
     )
-    out_dict = summarize(res)
-    out_dict["complete"] = len(res.runs) == n_runs
-    out_dict["missing_runs"] = sorted(set(range(n_runs)) - {r.index for r in res.runs})
-    out_dict["parameters"] = dataclasses.asdict(p)
-    out_dict["seed"] = seed
-    out_dict["provenance"] = res.provenance()
-    out_dict["versions"] = res.versions
-    out_dict["conditions"] = {
-        "coupling": "one-way (passenger driven by the car's seat-base motion, spec Ch. 4)",
-        "energies": "Eq. 82 time-domain sums from t = 0, Eq. 83 weights",
-        "spec_sources": "speed: spec Section 3.12 (U_0 = 25 m/s); seat: Chapter 5 (rear right); "
-        "N = 100: Section 4.2.2",
-        "assumed": "road class, duration, seeds: ridecomfort_mj/studies/weights.py docstring",
-    }
-    return out_dict
-
-
-def plot(summary: dict, path: str | Path) -> Path:
-    """Bar chart of the mean weights with ±1 std (log scale) and the minimum-energy counts."""
-    from matplotlib.figure import Figure  # no pyplot: works under any backend
-
-    from ridecomfort_mj.io import save_figure
-
-    terms = summary["terms"]
-    mean = np.array([np.nan if v is None else v for v in summary["mean"]], float)
-    std = np.array([np.nan if v is None else v for v in summary["std"]], float)
-    fig = Figure(figsize=(9, 4.5))
-    ax, ax2 = fig.subplots(1, 2, gridspec_kw={"width_ratios": [3, 1.3]})
-    x = np.arange(len(terms))
-    ax.bar(x, mean, yerr=std, capsize=3, color="tab:blue", alpha=0.8, label="mean ± std")
-    ax.set_yscale("log")
-    ax.set_xticks(x, [t.replace("_", "\n") for t in terms], fontsize=8)
-    ax.set_ylabel("weight w_i = E*_i / min E* [-]")
-    ax.set_title(f"ARC weights (Eq. 83) over {summary['n_used']} runs")
-    for i, (m, sd, c) in enumerate(zip(mean, std, summary["cv_pct"])):
-        if np.isfinite(m) and c is not None:
-            ax.text(
-                i,
-                m + (sd if np.isfinite(sd) else 0.0),
-                f"CV {c:.0f}%",
-                ha="center",
-                va="bottom",
-                fontsize=7,
-            )
-    ax.grid(True, which="both", axis="y", alpha=0.3)
-    counts = summary["min_energy_term_counts"]
-    names = [k for k in terms if counts.get(k)]
-    ax2.bar(range(len(names)), [counts[k] for k in names], color="tab:orange")
-    ax2.set_xticks(range(len(names)), [k.replace("_", "\n") for k in names], fontsize=8)
-    ax2.set_title("minimum-energy term")
-    ax2.set_ylabel("runs")
-    fig.tight_layout()
-    return save_figure(fig, path)
+    if run_backend == "serial" and backend == "batch":
+        res = dataclasses.replace(res, backend="batch")
+    return WeightsResult.from_dict(
+        {
+            **summarize(res),
+            "complete": len(res.runs) == n_runs,
+            "missing_runs": sorted(set(range(n_runs)) - {r.index for r in res.runs}),
+            "parameters": dataclasses.asdict(p),
+            "seed": seed,
+            "provenance": res.provenance(),
+            "versions": res.versions,
+            "conditions": CONDITIONS,
+            "stepper": stepper,
+            "wall_s_total": time.perf_counter() - t0,
+        }
+    )
