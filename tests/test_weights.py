@@ -1,4 +1,6 @@
-"""The ARC weight study (Section 4.2.2): backends agree, physics of the weights, CLI, failures."""
+"""The ARC weight study (Section 4.2.2): backends agree, physics of the weights, CLI, failures.
+
+The stepper (ETD / RK4 choice) and the one-process batches: tests/test_weights_batch.py."""
 
 from __future__ import annotations
 
@@ -11,16 +13,18 @@ import pytest
 from ridecomfort_mj.metrics import arc
 from ridecomfort_mj.studies import runner, weights
 
-SHORT = weights.WeightsParameters(duration=2.0)
+#: RK4 (the stepper of before): these tests are about the study, not the stepper
+SHORT = weights.WeightsParameters(duration=2.0, stepper="rk4")
 
 
-def test_same_seed_same_results_serial_processes_dask(tmp_path, monkeypatch):
-    """Identical per-run energies on 1 process, 2 processes and a real local Dask cluster;
-    a cluster whose workers run other code is refused."""
+def test_same_seed_same_results_serial_batch_processes_dask(tmp_path, monkeypatch):
+    """Identical per-run energies on 1 process (one by one and batched), 2 processes and a
+    real local Dask cluster; a cluster whose workers run other code is refused."""
     from distributed import LocalCluster
 
     a = weights.run(3, out=tmp_path / "serial", params=SHORT, backend="serial")
     b = weights.run(3, out=tmp_path / "procs", params=SHORT, backend="processes", workers=2)
+    e = weights.run(3, out=tmp_path / "batch", params=SHORT)  # the default: batch
     with LocalCluster(
         n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None
     ) as cluster:
@@ -31,27 +35,28 @@ def test_same_seed_same_results_serial_processes_dask(tmp_path, monkeypatch):
                 weights.run(
                     1, out=tmp_path / "dask2", params=SHORT, scheduler=cluster.scheduler_address
                 )
-    assert c["provenance"]["backend"] == "dask" and c["provenance"]["workers"] == 2
-    for other in (b, c):
-        assert other["per_run"] == a["per_run"]  # bit-identical energies and weights
-        assert other["mean"] == a["mean"] and other["std"] == a["std"]
-    assert a["complete"] and not a["failed_runs"] and a["n_used"] == 3
+    assert c.provenance["backend"] == "dask" and c.provenance["workers"] == 2
+    assert e.provenance["backend"] == "batch"
+    for other in (b, c, e):
+        assert other.per_run == a.per_run  # bit-identical energies and weights
+        assert other.mean == a.mean and other.std == a.std
+    assert a.complete and not a.failed_runs and a.n_used == 3
 
 
 def test_weights_follow_eq83_and_table17_layout(tmp_path):
     d = weights.run(2, out=tmp_path, params=SHORT, backend="serial")
-    assert d["terms"] == list(arc.ARC_TERMS_9)
+    assert d.terms == list(arc.ARC_TERMS_9)
     for key in ("mean", "std", "cv_pct"):
-        assert len(d[key]) == 9
-    assert sum(d["min_energy_term_counts"].values()) == 2
-    for r in d["per_run"]:
+        assert len(getattr(d, key)) == 9
+    assert sum(d.min_energy_term_counts.values()) == 2
+    for r in d.per_run:
         e, w = r["energies"], r["weights"]
         k = r["min_energy_term"]
         assert w[k] == 1.0 and min(w.values()) == 1.0
         for name in arc.ARC_TERMS_9:  # Eq. 83: w_i = E_i / min E
             assert w[name] == pytest.approx(e[name] / e[k], rel=1e-12)
-    assert d["parameters"]["speed"] == 25.0 and d["parameters"]["seat"] == "rr"
-    assert d["provenance"]["seed"] == 0 and "mujoco" in d["versions"]
+    assert d.parameters["speed"] == 25.0 and d.parameters["seat"] == "rr"
+    assert d.provenance["seed"] == 0 and "mujoco" in d.versions
 
 
 def test_energies_scale_with_road_psd_in_the_small_motion_regime(tmp_path):
@@ -78,9 +83,10 @@ def test_scaled_road_is_the_class_road_times_sqrt_scale():
     assert "class C" in s.name  # 4 x class B mean = class C mean (ISO 8608 Table 1)
 
 
-def test_forced_divergence_is_reported_not_averaged(tmp_path, monkeypatch):
-    """A run whose passenger signals blow up (NaN injected, serial backend) fails with its
-    index and parameters named; the statistics use the other runs and say so."""
+@pytest.mark.parametrize("backend", ["serial", "batch"])
+def test_forced_divergence_is_reported_not_averaged(tmp_path, monkeypatch, backend):
+    """A run whose passenger signals blow up (NaN injected; one by one or batched) fails with
+    its index and parameters named; the statistics use the other runs and say so."""
     from ridecomfort_mj import scene
 
     bad_seed = runner.run_seed(0, 1)
@@ -93,24 +99,26 @@ def test_forced_divergence_is_reported_not_averaged(tmp_path, monkeypatch):
         return dr
 
     monkeypatch.setattr(scene, "run_one_way", blowing_up)
-    d = weights.run(3, out=tmp_path, params=SHORT, backend="serial")
-    assert [f["index"] for f in d["failed_runs"]] == [1]
-    msg = d["failed_runs"][0]["error"]
+    d = weights.run(3, out=tmp_path, params=SHORT, backend=backend)
+    assert [f["index"] for f in d.failed_runs] == [1]
+    msg = d.failed_runs[0]["error"]
     assert (
         "run 1" in msg
         and "DivergenceError" in msg
         and "L4L5_shear" in msg
         and '"duration":2.0' in msg
     )
-    assert d["n_used"] == 2 and "not averaged" in d["note"]
-    assert sum(d["min_energy_term_counts"].values()) == 2
+    assert d.n_used == 2 and "not averaged" in d.note and d.exit_code == 1
+    assert sum(d.min_energy_term_counts.values()) == 2
 
 
 def test_runaway_deflection_is_a_divergence(tmp_path, monkeypatch):
     monkeypatch.setattr(weights, "DEFLECTION_LIMITS", {"axial": 1e-6, "shear": 1.0, "rotary": 10.0})
     d = weights.run(1, out=tmp_path, params=SHORT, backend="serial")
-    assert d["n_used"] == 0 and "runaway disc deflection" in d["failed_runs"][0]["error"]
-    assert d["mean"][0] is None
+    assert d.n_used == 0 and "runaway disc deflection" in d.failed_runs[0]["error"]
+    assert d.mean[0] is None
+    assert d.plot(tmp_path) == []  # nothing to draw
+    assert weights.WeightsResult.from_json(d.to_json()) == d  # None statistics round-trip
 
 
 @pytest.mark.parametrize(
@@ -121,6 +129,8 @@ def test_runaway_deflection_is_a_divergence(tmp_path, monkeypatch):
         ({"road_class": "Z"}, "road class must be one of A, B"),
         ({"seat": "back"}, "seat must be one of"),
         ({"psd_scale": 0.0}, "psd_scale must be"),
+        ({"stepper": "euler"}, "stepper must be one of auto, rk4, etd"),
+        ({"timestep": 0.0}, "timestep must be"),
     ],
 )
 def test_parameter_validation(kw, match):
@@ -141,6 +151,8 @@ def test_cli_end_to_end_and_resume(tmp_path, capsys):
         "--out",
         str(tmp_path),
         "--serial",
+        "--stepper",
+        "rk4",
         "--no-progress",
     ]
     assert cli.main(argv) == 0
@@ -170,4 +182,4 @@ def test_cli_end_to_end_and_resume(tmp_path, capsys):
 @pytest.mark.slow
 def test_hundred_roads_two_workers(tmp_path):
     d = weights.run(100, out=tmp_path, backend="processes", workers=2)
-    assert d["n_used"] == 100
+    assert d.n_used == 100

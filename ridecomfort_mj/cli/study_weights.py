@@ -54,10 +54,9 @@ def register_study(sub) -> None:
     opt.add_road_argument(p, "B", help="ISO 8608 class A..H", old="--road-class")
     p.add_argument(
         "--stepper",
-        choices=("rk4", "etd"),
-        default=None,
-        help="passenger stepper "
-        "(default: ETD at 2 ms where its check on the study's road passes, else RK4)",
+        choices=("auto", "rk4", "etd"),
+        default="auto",
+        help="passenger stepper; auto: ETD at 2 ms where its check on the study's road passes",
     )
     opt.add_plots_argument(p, help="skip weights.png")
     opt.add_passenger_argument(p)
@@ -79,7 +78,7 @@ def run_weights(args) -> int:
         passenger=passenger,
         vehicle=vehicle,
         neck_deflection=args.neck_deflection,
-        stepper=args.stepper or "auto",
+        stepper=args.stepper,
     )
     ex = executor_kwargs(args)
     if not (args.serial or args.dask or args.scheduler or args.workers):

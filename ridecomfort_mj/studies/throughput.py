@@ -7,6 +7,11 @@
   process pool with 1 and with all cores: wall time, runs per minute; worker start-up is
   included (it is part of what a user waits for).
 * ``parallel_efficiency`` = T_1 / (N · T_N) [-] (1 = perfect; issue 7 goal ≥ 0.85 on 2 cores).
+  These runs keep the passenger on RK4 (``stepper="rk4"``), the figures of before.
+* ``one_process``: the same N runs as the study's default executor does them
+  (:func:`ridecomfort_mj.studies.weights.run`, ``backend="batch"``: one process, cars
+  through ``vehicle.run_many``, the passenger stepper its check picks), stepper check
+  included; with the RK4 batch for comparison.
 * ``cost_vs_duration``: in-process (serial) wall time per run for several simulated
   durations, with a least-squares line (s per simulated s, fixed cost) and its R².
 * ``cost_vs_runs``: process-pool wall time for several numbers of runs, with its line
@@ -78,6 +83,7 @@ def study_throughput(
     durations=(2.0, 5.0, 10.0),
     run_counts: tuple[int, ...] | None = None,
     rollout: bool = True,
+    one_process: bool = True,
     seed: int = 12345,
 ) -> dict:
     """Measure study throughput (see the module docstring).
@@ -96,10 +102,19 @@ def study_throughput(
         Numbers of runs for the cost-vs-runs line (default N, 2N, 4N for N workers).
     rollout : bool
         Also measure mujoco.rollout threading on passenger-only runs.
+    one_process : bool
+        Also time the study's one-process batches (``one_process``).
+    seed : int
+        Study seed of the timed runs.
+
+    Returns
+    -------
+    dict
+        JSON-ready (see the module docstring).
     """
     nw = workers or runner.default_workers()
     n = n_runs or max(16, 8 * nw)
-    p = weights.WeightsParameters(duration=duration).validate()
+    p = weights.WeightsParameters(duration=duration, stepper="rk4").validate()
     # start the runner's forkserver (imports preloaded once per calling process) outside
     # the timings, so that neither the 1-worker nor the N-worker figure carries it alone
     _timed_study(1, dataclasses.replace(p, duration=1.0), backend="processes", workers=1, seed=seed)
@@ -140,10 +155,52 @@ def study_throughput(
         "fit": _line(counts, walls),
         "note": f"process pool, {nw} workers; intercept = start-up cost",
     }
+    if one_process:
+        out["one_process"] = one_process_batches(n, duration=duration, seed=seed)
     if rollout:
         out["rollout"] = rollout_gain(duration=duration)
         if vehicle.native.library() is not None:
             out["scene_rollout"] = scene_rollout_gain(duration=duration)
+    return out
+
+
+def one_process_batches(n_runs: int, *, duration: float = 10.0, seed: int = 12345) -> dict:
+    """Wall time of `n_runs` weight-study runs in one process (``backend="batch"``), with
+    the default stepper (``"auto"``, its check included) and with RK4.
+
+    Parameters
+    ----------
+    n_runs : int
+    duration : float
+        Simulated time per run [s].
+    seed : int
+
+    Returns
+    -------
+    dict
+        Per stepper: ``stepper``, ``timestep_s``, ``wall_s``, ``runs_per_min``; and the
+        largest relative difference of the mean weights against RK4 [-].
+    """
+    out: dict = {"n_runs": int(n_runs), "run_duration_s": float(duration)}
+    means = {}
+    for name, stepper in (("default", "auto"), ("rk4", "rk4")):
+        p = weights.WeightsParameters(duration=duration, stepper=stepper)
+        with tempfile.TemporaryDirectory(prefix="ridecomfort_throughput_") as tmp:
+            t0 = time.perf_counter()
+            res = weights.run(n_runs, out=tmp, seed=seed, params=p, backend="batch")
+            wall = time.perf_counter() - t0
+        if res.failed_runs:
+            raise RuntimeError(f"throughput runs failed: {res.failed_runs}")
+        means[name] = np.array(res.mean, float)
+        out[name] = {
+            "stepper": res.stepper["stepper"],
+            "timestep_s": res.stepper["timestep_s"],
+            "wall_s": wall,
+            "runs_per_min": 60.0 * n_runs / wall,
+        }
+    out["mean_weights_max_rel_diff"] = float(
+        np.max(np.abs(means["default"] - means["rk4"]) / np.abs(means["rk4"]))
+    )
     return out
 
 

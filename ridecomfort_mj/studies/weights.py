@@ -46,6 +46,7 @@ import dataclasses
 import functools
 import json
 import math
+import numbers
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
@@ -260,8 +261,26 @@ def car_run(road, *, speed: float, duration: float, vehicle_spec: dict | None = 
 
 
 def stepper_options(stepper: str = "rk4", timestep: float | None = None) -> dict:
-    """The keyword arguments of ``passenger.drive`` for a resolved stepper ("rk4": none,
-    so the call is the RK4 one of before; "etd": ``stepper`` and ``timestep``)."""
+    """The keyword arguments of ``passenger.drive`` for a resolved stepper.
+
+    Parameters
+    ----------
+    stepper : {"rk4", "etd"}
+    timestep : float, optional
+        The ETD step [s] (default :data:`ETD_TIMESTEP`).
+
+    Returns
+    -------
+    dict
+        None for RK4 (the call of before), ``stepper`` and ``timestep`` for ETD.
+
+    Examples
+    --------
+    >>> stepper_options("rk4")
+    {}
+    >>> stepper_options("etd")
+    {'stepper': 'etd', 'timestep': 0.002}
+    """
     if stepper == "rk4":
         return {}
     return {"stepper": stepper, "timestep": ETD_TIMESTEP if timestep is None else timestep}
@@ -723,22 +742,22 @@ def run(
     WeightsResult
     """
     t0 = time.perf_counter()
-    if scheduler is None and backend not in BACKENDS:
+    if backend not in BACKENDS:
         raise runner.StudyInputError(f"unknown backend {backend!r}; allowed: {', '.join(BACKENDS)}")
-    p, stepper = resolve_stepper(params or WeightsParameters())
+    if isinstance(n_runs, bool) or not isinstance(n_runs, numbers.Integral) or n_runs < 1:
+        raise runner.StudyInputError(f"number of runs must be an integer >= 1, got {n_runs!r}")
+    if isinstance(seed, bool) or not isinstance(seed, numbers.Integral) or seed < 0:
+        raise runner.StudyInputError(f"seed must be an integer >= 0, got {seed!r}")
+    # batch with a scheduler address: its workers run the study (Dask)
+    run_backend = {"batch": "serial" if scheduler is None else "dask"}.get(backend, backend)
+    runner.validate_backend(run_backend, workers, scheduler)
+    p, stepper = resolve_stepper(params or WeightsParameters())  # before keying the runs
     fn: Callable = weights_run
-    run_backend = backend
-    if backend == "batch" and scheduler is not None:
-        run_backend = "dask"  # a scheduler address: its workers run the study
-    elif backend == "batch":
-        pending = []  # (run_study refuses a bad count or seed)
-        if isinstance(n_runs, int) and not isinstance(n_runs, bool) and n_runs >= 1:
-            if isinstance(seed, int) and not isinstance(seed, bool) and seed >= 0:
-                pending = pending_runs(p, n_runs, seed=seed, out=out, retry_failed=retry_failed)
+    if backend == "batch" and scheduler is None:
+        pending = pending_runs(p, n_runs, seed=seed, out=out, retry_failed=retry_failed)
         if max_new_runs is not None:
             pending = pending[: max(0, int(max_new_runs))]
         fn = BatchRuns(p, pending, nthread=workers)
-        run_backend = "serial"
     res = runner.run_study(
         STUDY,
         fn,
