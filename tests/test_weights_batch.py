@@ -113,3 +113,16 @@ def test_cli_runs_in_one_process_by_default(tmp_path, capsys):
     assert d["provenance"]["backend"] == "batch" and d["stepper"]["stepper"] == "rk4"
     assert d["command"].startswith("ridecomfort") and not (tmp_path / "weights.png").exists()
     assert "backend batch" in capsys.readouterr().out
+
+
+def test_throughput_times_the_one_process_batches(tmp_path):
+    """bench's ``one_process`` entry: the default stepper's batch against given pool figures
+    (here the RK4 study's own, so the mean weights differ by the stepper's error only)."""
+    from ridecomfort_mj.studies import throughput
+
+    rk4 = weights.run(2, out=tmp_path, seed=5, params=RK4)
+    g = throughput.one_process_batches(
+        2, duration=2.0, seed=5, pool_wall_s=rk4.wall_s_total, pool_mean=rk4.mean
+    )
+    assert g["stepper"] == "etd" and g["n_runs"] == 2 and g["wall_s"] > 0
+    assert 0 < g["mean_weights_max_rel_diff"] < 3e-3 and g["speedup_over_pool"] > 0

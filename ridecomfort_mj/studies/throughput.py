@@ -11,7 +11,8 @@
 * ``one_process``: the same N runs as the study's default executor does them
   (:func:`ridecomfort_mj.studies.weights.run`, ``backend="batch"``: one process, cars
   through ``vehicle.run_many``, the passenger stepper its check picks), stepper check
-  included; with the RK4 batch for comparison.
+  included; its speed-up over the N-worker pool and its mean weights' largest relative
+  difference from the pool's (RK4).
 * ``cost_vs_duration``: in-process (serial) wall time per run for several simulated
   durations, with a least-squares line (s per simulated s, fixed cost) and its R².
 * ``cost_vs_runs``: process-pool wall time for several numbers of runs, with its line
@@ -57,6 +58,12 @@ def _line(x, y) -> dict:
 def _timed_study(
     n_runs: int, p: weights.WeightsParameters, *, backend: str, workers: int | None, seed: int
 ) -> float:
+    return _timed_study_result(n_runs, p, backend=backend, workers=workers, seed=seed)[0]
+
+
+def _timed_study_result(
+    n_runs: int, p: weights.WeightsParameters, *, backend: str, workers: int | None, seed: int
+) -> tuple[float, runner.StudyResult]:
     with tempfile.TemporaryDirectory(prefix="ridecomfort_throughput_") as tmp:
         t0 = time.perf_counter()
         res = runner.run_study(
@@ -72,7 +79,7 @@ def _timed_study(
         wall = time.perf_counter() - t0
     if res.failed:
         raise RuntimeError(f"throughput runs failed: {res.failed_runs()}")
-    return wall
+    return wall, res
 
 
 def study_throughput(
@@ -119,7 +126,7 @@ def study_throughput(
     # the timings, so that neither the 1-worker nor the N-worker figure carries it alone
     _timed_study(1, dataclasses.replace(p, duration=1.0), backend="processes", workers=1, seed=seed)
     t1 = _timed_study(n, p, backend="processes", workers=1, seed=seed)
-    tn = _timed_study(n, p, backend="processes", workers=nw, seed=seed)
+    tn, res_n = _timed_study_result(n, p, backend="processes", workers=nw, seed=seed)
     out = {
         "study": "weights (car + one-way passenger + ARC energies per run)",
         "run_duration_s": duration,
@@ -156,7 +163,13 @@ def study_throughput(
         "note": f"process pool, {nw} workers; intercept = start-up cost",
     }
     if one_process:
-        out["one_process"] = one_process_batches(n, duration=duration, seed=seed)
+        out["one_process"] = one_process_batches(
+            n,
+            duration=duration,
+            seed=seed,
+            pool_wall_s=tn,
+            pool_mean=weights.summarize(res_n)["mean"],
+        )
     if rollout:
         out["rollout"] = rollout_gain(duration=duration)
         if vehicle.native.library() is not None:
@@ -164,9 +177,17 @@ def study_throughput(
     return out
 
 
-def one_process_batches(n_runs: int, *, duration: float = 10.0, seed: int = 12345) -> dict:
-    """Wall time of `n_runs` weight-study runs in one process (``backend="batch"``), with
-    the default stepper (``"auto"``, its check included) and with RK4.
+def one_process_batches(
+    n_runs: int,
+    *,
+    duration: float = 10.0,
+    seed: int = 12345,
+    pool_wall_s: float | None = None,
+    pool_mean: list | None = None,
+) -> dict:
+    """Wall time of `n_runs` weight-study runs in one process (``backend="batch"``, the
+    default stepper ``"auto"``, its check included), against the process pool's figures
+    for the same runs when given.
 
     Parameters
     ----------
@@ -174,33 +195,37 @@ def one_process_batches(n_runs: int, *, duration: float = 10.0, seed: int = 1234
     duration : float
         Simulated time per run [s].
     seed : int
+    pool_wall_s : float, optional
+        The process pool's wall time for the same runs (RK4) [s].
+    pool_mean : list of float, optional
+        Its mean weights (``WeightsResult.mean``), for the agreement.
 
     Returns
     -------
     dict
-        Per stepper: ``stepper``, ``timestep_s``, ``wall_s``, ``runs_per_min``; and the
-        largest relative difference of the mean weights against RK4 [-].
+        ``stepper``, ``timestep_s``, ``wall_s``, ``runs_per_min``; with the pool's figures
+        ``speedup_over_pool`` and ``mean_weights_max_rel_diff`` [-].
     """
-    out: dict = {"n_runs": int(n_runs), "run_duration_s": float(duration)}
-    means = {}
-    for name, stepper in (("default", "auto"), ("rk4", "rk4")):
-        p = weights.WeightsParameters(duration=duration, stepper=stepper)
-        with tempfile.TemporaryDirectory(prefix="ridecomfort_throughput_") as tmp:
-            t0 = time.perf_counter()
-            res = weights.run(n_runs, out=tmp, seed=seed, params=p, backend="batch")
-            wall = time.perf_counter() - t0
-        if res.failed_runs:
-            raise RuntimeError(f"throughput runs failed: {res.failed_runs}")
-        means[name] = np.array(res.mean, float)
-        out[name] = {
-            "stepper": res.stepper["stepper"],
-            "timestep_s": res.stepper["timestep_s"],
-            "wall_s": wall,
-            "runs_per_min": 60.0 * n_runs / wall,
-        }
-    out["mean_weights_max_rel_diff"] = float(
-        np.max(np.abs(means["default"] - means["rk4"]) / np.abs(means["rk4"]))
-    )
+    p = weights.WeightsParameters(duration=duration)
+    with tempfile.TemporaryDirectory(prefix="ridecomfort_throughput_") as tmp:
+        t0 = time.perf_counter()
+        res = weights.run(n_runs, out=tmp, seed=seed, params=p, backend="batch")
+        wall = time.perf_counter() - t0
+    if res.failed_runs:
+        raise RuntimeError(f"throughput runs failed: {res.failed_runs}")
+    out: dict = {
+        "n_runs": int(n_runs),
+        "run_duration_s": float(duration),
+        "stepper": res.stepper["stepper"],
+        "timestep_s": res.stepper["timestep_s"],
+        "wall_s": wall,
+        "runs_per_min": 60.0 * n_runs / wall,
+    }
+    if pool_wall_s is not None:
+        out["speedup_over_pool"] = pool_wall_s / wall
+    if pool_mean is not None:
+        a, b = np.asarray(res.mean, float), np.asarray(pool_mean, float)
+        out["mean_weights_max_rel_diff"] = float(np.max(np.abs(a - b) / np.abs(b)))
     return out
 
 
