@@ -126,3 +126,10 @@ def test_throughput_times_the_one_process_batches(tmp_path):
     )
     assert g["stepper"] == "etd" and g["n_runs"] == 2 and g["wall_s"] > 0
     assert 0 < g["mean_weights_max_rel_diff"] < 3e-3 and g["speedup_over_pool"] > 0
+
+
+def test_a_run_the_batch_did_not_foresee_is_made_on_its_own():
+    seed = runner.run_seed(0, 0)
+    fn = weights.BatchRuns(RK4, [])
+    params = dataclasses.asdict(RK4)
+    assert fn(params, 0, seed) == weights.weights_run(params, 0, seed) and fn.n_batches == 0

@@ -511,8 +511,8 @@ class BatchRuns:
         self.cars.update({i: (r, c) for i, r, c in zip(chunk, roads, cars)})
 
     def __call__(self, params: dict, index: int, seed: int) -> dict:
-        if seed != self.seeds.get(index):
-            raise runner.StudyInputError(f"run {index}: not a pending run of this batch")
+        if seed != self.seeds.get(index):  # not foreseen by pending_runs: on its own
+            return weights_run(params, index, seed)
         if index not in self.cars:
             self._load(index)
         road, car = self.cars.pop(index)
