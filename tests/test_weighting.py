@@ -316,9 +316,7 @@ def test_causal_start_from_rest_and_mean_removal():
 
 def test_bs6841_wb_equals_iso8041_wb_and_low_frequency_gain():
     f = np.logspace(-1, 2.5, 50)
-    assert np.allclose(
-        wt.analog_response("Wb", f, "bs6841"), wt.analog_response("Wb", f, "iso")
-    )
+    assert np.allclose(wt.analog_response("Wb", f, "bs6841"), wt.analog_response("Wb", f, "iso"))
     # BS 6841 states K = 0.4 as the gain below the upward step: W(f)/(Hh Hl Ht) -> 0.4
     w = wt.get_weighting("Wb")
     assert w.K * (w.f5 / w.f6) ** 2 == pytest.approx(0.4, rel=1e-12)
@@ -339,21 +337,15 @@ def test_dissertation_forms_differ_as_documented():
     assert np.allclose(d_wk, _db((3.35 / 3.3) ** 2), atol=0.03)
     band = 10 ** (np.arange(-3, 20) / 10)
     d_all = _db(
-        np.abs(
-            wt.analog_response("Wk", band, "dissertation") / wt.analog_response("Wk", band)
-        )
+        np.abs(wt.analog_response("Wk", band, "dissertation") / wt.analog_response("Wk", band))
     )
     assert np.max(np.abs(d_all)) < 0.3
     d_wb = _db(
-        np.abs(
-            wt.analog_response("Wb", band, "dissertation") / wt.analog_response("Wb", band)
-        )
+        np.abs(wt.analog_response("Wb", band, "dissertation") / wt.analog_response("Wb", band))
     )
     assert np.max(np.abs(d_wb - _db(1 / 1.024))) < 0.12
     d_wd = _db(
-        np.abs(
-            wt.analog_response("Wd", band, "dissertation") / wt.analog_response("Wd", band)
-        )
+        np.abs(wt.analog_response("Wd", band, "dissertation") / wt.analog_response("Wd", band))
     )
     assert np.max(np.abs(d_wd)) < 0.02
 
