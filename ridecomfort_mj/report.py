@@ -946,3 +946,152 @@ def evaluation_table_report(
     path = Path(path)
     atomic_write_bytes(path, page.encode("utf-8"))
     return path
+
+
+# ------------------------------------------------------------------------- the demo's report
+
+#: Captions of the demo's figures (``plotting.demo.figures``), by file stem.
+DEMO_CAPTIONS = {
+    "seat_accelerations": "Seat-surface accelerations (ISO axes)",
+    "arc_growth": "ARC growth, passive vs active (Fig. 42)",
+    "disc_deflections": "The six ARC deflections (Fig. 45)",
+    "actuator_forces": "Actuator forces and power (Fig. 47)",
+}
+DEMO_TITLE = "ridecomfort_mj demo: the rear-right passenger, passive vs active seat"
+
+
+def passenger_video_caption(v: Mapping) -> str:
+    """What the demo's passenger video shows, with the measured difference between its
+    panels (`v`: its ``summary.json`` ``videos.passenger`` record)."""
+    text = (
+        f"side view of the passenger, internal motion magnified ×{v['magnify']:g} about the "
+        f"static equilibrium: passive seat (left) | active seat (middle"
+        + (
+            f", its difference from the passive run magnified ×{v['difference_gain']:g}"
+            if v.get("difference_gain", 1.0) != 1.0
+            else ""
+        )
+        + ") | both in one picture (right: active solid, passive as a translucent blue "
+        "ghost, seen where it lies outside the active body). The strip under it: running "
+        "ARC and one disc deflection of both runs, the red cursor at the video time. "
+        "The drawn segment shapes are visual only: the backrest acts through two point "
+        "contacts (springs at the spinous processes, Table 9) and the plate's front face "
+        "passes through the thorax contact point, so the thorax and head ellipsoids reach "
+        "into the plate (at the default passenger ~56 mm and ~68 mm at equilibrium) and the "
+        "lumbar contact point stands ~80 mm in front of it, where the lumbar pad (a spring, "
+        "not drawn as a solid) pushes; no force comes from the drawn shapes."
+    )
+    d = v.get("panel_difference")
+    if d:
+        text += (
+            f" Measured on the rendered frames (before text): {100 * d['mean']:.2g} % of "
+            f"the pixels differ between the passive and active panels by more than "
+            f"{d['threshold']:g} gray levels (luma), {100 * d['max']:.2g} % at most."
+        )
+    return text
+
+
+def car_video_caption(v: Mapping) -> str:
+    """What the demo's car video shows (`v`: its ``videos.car`` record)."""
+    return (
+        f"the car over the road, following camera; ride motion (heave, pitch, roll, "
+        f"suspension travel) and the road's heights magnified ×{v['magnify']:g} alike, so "
+        f"the wheels stay on the drawn road; the strip: the road profile of both wheel "
+        f"tracks, red cursors at the rear axle, the CG and the front axle. Each wheel has "
+        f"one spoke (its pattern repeats once a revolution, unambiguous below half a "
+        f"revolution per frame)"
+        + (
+            f"; {v['subframes']} renders averaged per frame (motion blur) keep it so"
+            if v.get("subframes", 1) > 1
+            else ""
+        )
+        + "."
+    )
+
+
+def demo_markdown(s: Mapping, fig_names: Sequence[str], table: str) -> str:
+    """``report.md`` of the demo: `s` its ``summary.json`` dict, `fig_names` the figure
+    stems (PNG beside it), `table` the printed comparison table."""
+    c, videos, note = s["config"], s.get("videos") or {}, s.get("video_note")
+    md = [
+        f"# {DEMO_TITLE}\n",
+        f"Car + seat + passenger in one MuJoCo model, ISO 8608 class {c['road']} road "
+        f"(seed {c['seed']}), {c['speed']:g} m/s for {c['duration']:g} s; metrics and ARC "
+        f"over t ≥ {c['t_start']:g} s. CG heave acceleration r.m.s. "
+        f"{s['cg_heave_acc_rms']:.3f} m/s².\n",
+        "```\n" + table + "\n```\n",
+    ]
+    if videos:
+        md.append("## Videos\n")
+        for key, caption in (("passenger", passenger_video_caption), ("car", car_video_caption)):
+            if key in videos:
+                f = videos[key]["file"]
+                md.append(f"- [{f}]({f}): " + caption(videos[key]))
+        md.append("")
+    if note:
+        md.append(f"*{note}*\n")
+    for name in fig_names:
+        md.append(f"## {DEMO_CAPTIONS.get(name, name)}\n\n![{name}]({name}.png)\n")
+    v = s["versions"]
+    md.append(
+        f"Produced by ridecomfort_mj {v['ridecomfort_mj']}, MuJoCo {v['mujoco']}; "
+        "parameters in summary.json.\n"
+    )
+    return "\n".join(md)
+
+
+def demo_report(
+    path: str | os.PathLike,
+    s: Mapping,
+    records: Sequence[RideRecord],
+    figures: Sequence[str | os.PathLike],
+    *,
+    q0: Mapping[str, float],
+    cushion_mass: float,
+    static_mass: float,
+) -> dict:
+    """``report.html`` of the demo (:func:`ride_report`): `s` its ``summary.json`` dict,
+    `records` passive then active, `figures` its PNG files (the caption from the stem);
+    the videos named in ``s["videos"]`` are read from beside `path`."""
+    folder = Path(path).parent
+    c, videos, note = s["config"], s.get("videos") or {}, s.get("video_note")
+    figs = [(Path(p).read_bytes(), DEMO_CAPTIONS.get(Path(p).stem, Path(p).stem)) for p in figures]
+    extra = [Section("Time histories", figures=figs)]
+    if "passenger" in videos:
+        sec = video_section(
+            "Video: the passenger, passive | active | both",
+            folder / videos["passenger"]["file"],
+            "passive | active | overlay",
+            n_frames=3,
+        )
+        sec.paragraphs.insert(0, passenger_video_caption(videos["passenger"]))
+        extra.append(sec)
+    if "car" in videos:
+        sec = video_section(
+            "Video: the car over the road", folder / videos["car"]["file"], "the car", n_frames=2
+        )
+        sec.paragraphs.insert(0, car_video_caption(videos["car"]))
+        extra.append(sec)
+    if note:
+        extra.append(Section("Videos", paragraphs=[note]))
+    return ride_report(
+        path,
+        title=DEMO_TITLE,
+        records=records,
+        q0=q0,
+        cushion_mass=cushion_mass,
+        t_start=c["t_start"],
+        static_mass=static_mass,
+        facts=[
+            f"ISO 8608 class {c['road']} road (seed {c['seed']})",
+            f"{c['speed']:g} m/s",
+            f"{c['duration']:g} s",
+            f"seat {c['seat']}",
+            "car + seat + passenger in one MuJoCo model (two-way)",
+            f"ratings over t ≥ {c['t_start']:g} s",
+        ],
+        extra=extra,
+    )
+
+
+__all__ += ["car_video_caption", "demo_markdown", "demo_report", "passenger_video_caption"]

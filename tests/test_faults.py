@@ -196,7 +196,7 @@ def test_metrics_warns_on_records_no_vehicle_accelerometer_produces(tmp_path, ca
 
 def test_interrupted_rerun_leaves_the_old_result_whole(tmp_path, monkeypatch, capsys):
     """Killed after signals.npz was written: the old summary and signals stay together."""
-    from ridecomfort_mj.cli import simulate
+    from ridecomfort_mj.studies import simulate
 
     out = tmp_path / "out"
     argv = ["simulate", "--mode", "car", "--duration", "1", "--no-plots", "--out", str(out)]
@@ -502,7 +502,7 @@ def test_internal_error_is_one_line_and_debug_shows_the_traceback(tmp_path, monk
 
 
 def test_simulate_refuses_runs_that_would_not_fit_in_memory(tmp_path, capsys):
-    from ridecomfort_mj.cli import simulate
+    from ridecomfort_mj.studies import simulate
 
     assert (
         main(["simulate", "--duration", "1e6", "--mode", "car", "--out", str(tmp_path / "o")]) == 2

@@ -71,3 +71,56 @@ def test_simulate_writes_summary_signals_and_plots(tmp_path, capsys):
 def test_simulate_rejects_bad_input(tmp_path, capsys, argv, message):
     assert main(["simulate", *argv, "--out", str(tmp_path / "x")]) == 2
     assert message in capsys.readouterr().err
+
+
+#: summary.json's keys as `simulate` wrote them before the typed result (main, 2 s runs).
+CAR_KEYS = [
+    "cg_heave_acc_rms", "seat", "seat_track_acc_rms", "tyre_normal_force_min",
+    "tyre_normal_force_max", "suspension_travel_min", "suspension_travel_max",
+    "yaw_rate_final", "lateral_acc_final", "speed_final", "units", "plausibility_warnings",
+    "road", "arguments", "parameters", "parameter_files", "seat_track_positions", "timestep",
+    "start_position", "versions", "mode", "n_samples", "comfort", "plots",
+]  # fmt: skip
+
+
+def test_simulate_result_round_trips_and_keeps_the_file_keys(tmp_path):
+    """The typed result of a short car run: to_json -> from_json gives it back field by
+    field; the file keeps its keys in their order; plots written are the names it records."""
+    from ridecomfort_mj import output
+    from ridecomfort_mj.studies import simulate as sim
+
+    r = sim.run(sim.SimulateConfig(mode="car", duration=2.1))
+    back = sim.SimulateResult.from_json(r.to_json())
+    assert back == r and back is not r
+    assert list(r.to_dict()) == CAR_KEYS
+    assert r.units()["tyre_normal_force_min"] == "N" and r.units()["timestep"] == "s"
+    # the comfort ratings start at T_START: 2.1 s leaves 1.1 s, rated
+    assert r.comfort["t_start"] == sim.T_START and r.comfort["seat_pad"]["per_axis"]
+    with pytest.raises(Exception, match="no runs"):
+        back.plot(tmp_path)
+    written = output.write(r, tmp_path / "out", command=["test"], echo=None)
+    assert "car mode, 25 m/s for 2.1 s" in r.summary()
+    assert written[0] == "summary.json" and set(r.plots) <= set(written)
+    assert {"signals.npz", "run.json", "run.npz"} <= set(written)
+    sig = np.load(tmp_path / "out" / "signals.npz")
+    assert sig["t"].size == r.n_samples
+    assert np.sqrt(np.mean(sig["cg_heave_acc"] ** 2)) == pytest.approx(r.cg_heave_acc_rms)
+
+
+def test_memory_estimate_grows_at_the_measured_rates():
+    """Duck-typed config: the per-second slope is BYTES_PER_SECOND of the mode, the
+    per-metre one ROAD_BYTES_PER_METRE of the road kind (a CSV road adds nothing)."""
+    import types
+
+    from ridecomfort_mj.studies import simulate as sim
+
+    def cfg(**kw):
+        return types.SimpleNamespace(**{"road": "A", "mode": "scene", "duration": 1.0, **kw})
+
+    assert sim.memory_estimate(cfg(duration=3.0), 0) - sim.memory_estimate(cfg(), 0) == (
+        pytest.approx(2.0 * sim.BYTES_PER_SECOND["scene"])
+    )
+    for road, kind in (("bump", "bump"), ("flat", "flat"), ("C", "iso")):
+        extra = sim.memory_estimate(cfg(road=road), 1e3) - sim.memory_estimate(cfg(road=road), 0)
+        assert extra == pytest.approx(1e3 * sim.ROAD_BYTES_PER_METRE[kind])
+    assert sim.memory_estimate(cfg(road="x.csv"), 1e3) == sim.memory_estimate(cfg(), 0)

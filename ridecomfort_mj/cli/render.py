@@ -141,26 +141,22 @@ def _check_args(args) -> None:
 
 
 def run(args) -> int:
-    from ridecomfort_mj import io as rio
     from ridecomfort_mj import render
 
     _check_args(args)
-    saved = [rio.load_run(d) for d in args.run_dirs]
     labels = None
     if args.labels is not None:
         labels = [s.strip() for s in args.labels.split(",")]
-        if len(labels) != len(saved):
+        if len(labels) != len(args.run_dirs):
             raise ParameterError(
-                f"--labels has {len(labels)} entries for {len(saved)} run directories"
+                f"--labels has {len(labels)} entries for {len(args.run_dirs)} run directories"
             )
-    view = args.view or render.default_view(s.kind for s in saved)
-    out = args.out or saved[0].path / f"{view}.mp4"
-    bar = _common.ProgressBar(f"render {view}", None)  # n/total frames, on a terminal only
+    bar = _common.ProgressBar("render", None)  # n/total frames, on a terminal only
     try:
         info = render.render_runs(
-            saved,
-            out,
-            view=view,
+            args.run_dirs,
+            args.out,
+            view=args.view,
             magnify=args.magnify,
             fps=args.fps,
             width=args.width,

@@ -486,7 +486,7 @@ def _passenger_panel(saved):
 
 def render_runs(
     saved_runs,
-    out: str | Path,
+    out: str | Path | None,
     *,
     view: str | None = None,
     magnify: float | str | None = None,
@@ -511,6 +511,9 @@ def render_runs(
 
     Parameters
     ----------
+    saved_runs : sequence of SavedRun or path
+    out : path or None
+        The mp4 file; None: ``<view>.mp4`` in the first run's directory.
     view : {"passenger", "car"}, optional
         Default: the runs' kind if they are all passenger or all car runs. The passenger
         view is the side view (:data:`PASSENGER_SIDE`) with the 25 passenger joints
@@ -750,6 +753,8 @@ def render_runs(
                 report(min(f + 1, n_frames), n_frames, "frames")
 
     t0 = time.perf_counter()
+    if out is None:  # beside the first run
+        out = saved[0].path / f"{view}.mp4"
     path = write_mp4(composed(), out, fps)
     wall = time.perf_counter() - t0
     return VideoInfo(

@@ -9,22 +9,37 @@ VDI 2057 and absorbed power (Chapter 4), the spine by ARC (Eq. 84).
 
 from __future__ import annotations
 
+import json
+import shutil
+import tempfile
 import time
+import weakref
 from dataclasses import asdict, dataclass, field
-from typing import Any
+from pathlib import Path
+from types import SimpleNamespace
+from typing import Any, ClassVar
 
 import numpy as np
 
-from ridecomfort_mj import control, passenger, scene, vehicle
+from ridecomfort_mj import control, passenger, render, report, scene, vehicle
 from ridecomfort_mj import road as road_mod
 from ridecomfort_mj.errors import ParameterError
+from ridecomfort_mj.io import atomic_write_bytes, save_figure, versions
+from ridecomfort_mj.io.atomic import json_default
 from ridecomfort_mj.metrics import arc, iso2631, measured, weighting
-from ridecomfort_mj.passenger.parameters import DEFAULT_PRESET
-from ridecomfort_mj.plotting.core import pyplot
+from ridecomfort_mj.passenger.parameters import DEFAULT_PRESET, Seat
+from ridecomfort_mj.plotting import demo as demo_plots
+from ridecomfort_mj.plotting.demo import OVERLAY, deflection_title  # noqa: F401  (re-exported)
 from ridecomfort_mj.progress import ProgressCallback
 from ridecomfort_mj.progress import check as check_progress
 from ridecomfort_mj.render import Strip, StripPanel
+from ridecomfort_mj.results import Result, value
 from ridecomfort_mj.scene import SceneRun
+from ridecomfort_mj.studies.simulate import (
+    copy_parameter_files,
+    parameter_record,
+    seat_surface_channels,
+)
 
 
 @dataclass(frozen=True)
@@ -50,8 +65,8 @@ class DemoConfig:
 
 
 @dataclass
-class DemoResult:
-    """Runs, scene, road and summary of one demo."""
+class DemoRuns:
+    """Runs, scene, road and summary dict of one demo (what :func:`run` returns)."""
 
     config: DemoConfig
     scene: scene.Scene
@@ -62,19 +77,6 @@ class DemoResult:
     loop: control.SceneLoop
     summary: dict = field(default_factory=dict)
     timings: dict = field(default_factory=dict)
-
-
-def seat_surface_channels(run: scene.SceneRun, seat: str) -> dict[str, np.ndarray]:
-    """ISO 2631-1 seat-surface accelerations [m/s²] in the ISO basicentric axes of the
-    seated person: x forward (= passenger −x), y left, z up. x and z are the hip-cushion
-    mass (the seat surface under the buttocks); y, which the sagittal passenger model does
-    not have, is the seat track's lateral acceleration (chassis y, assumed)."""
-    p = run.passenger
-    return {
-        "ax": -p["acc_cushion_x"],
-        "ay": run.car.seat_track_acc[seat][:, 1],
-        "az": p["acc_cushion_z"],
-    }
 
 
 def comfort_metrics(run: scene.SceneRun, seat: str, t_start: float) -> dict:
@@ -128,7 +130,7 @@ def run(
     *,
     vehicle_params: vehicle.VehicleParameters | None = None,
     passenger_params: passenger.PassengerParameters | None = None,
-) -> DemoResult:
+) -> DemoRuns:
     """Run the demo scenario. `vehicle_params` / `passenger_params` (default Table 13 /
     Tables 1-12) come from the ``--vehicle`` / ``--seat-params`` files.
 
@@ -180,12 +182,12 @@ def run(
     timings["active_run_s"] = time.perf_counter() - t1
     if progress is not None:
         progress(2 * ride_ms, 2 * ride_ms, STAGE_ACTIVE)
-    res = DemoResult(cfg, sc, rd, road_spec, passive, active, loop, timings=timings)
+    res = DemoRuns(cfg, sc, rd, road_spec, passive, active, loop, timings=timings)
     res.summary = summarize(res)
     return res
 
 
-def summarize(res: DemoResult) -> dict:
+def summarize(res: DemoRuns) -> dict:
     """The demo's summary dict (metrics passive/active, ARC and its reduction, actuator peaks)."""
     cfg, pm = res.config, res.scene.pm
     out: dict[str, Any] = {"config": asdict(cfg)}
@@ -308,151 +310,21 @@ def format_table(s: dict) -> str:
 
 # ---------------------------------------------------------------------------- figures
 
-_DISC_NAMES = {
-    "PelvisSeat": "pelvis–seat",
-    "L5S1": "L5–S1",
-    "L4L5": "L4–L5",
-    "L3L4": "L3–L4",
-    "L2L3": "L2–L3",
-    "L1L2": "L1–L2",
-    "TL1": "thorax–L1",
-    "Neck": "neck",
-}
-#: Directions of the disc deflections, with their signs (passenger.parameters.Disc).
-_DIRECTION_NAMES = {
-    "axial": "axial, compression +",
-    "shear": "shear, along e_s +",
-    "rotary": "bending, extension +",
-}
 
-
-def deflection_title(term: str) -> str:
-    """Readable title of an ARC term: ``L5S1_axial`` -> ``L5–S1 disc: axial, compression +``."""
-    disc, direction = term.rsplit("_", 1)
-    return f"{_DISC_NAMES.get(disc, disc)} disc: {_DIRECTION_NAMES.get(direction, direction)}"
-
-
-# passive solid, thicker and underneath; active dashed on top: where the active seat barely
-# changes a curve, the passive one still shows on both sides of the dashes
-OVERLAY = {
-    "passive": dict(color="C0", lw=2.0, ls="-", zorder=2),
-    "active": dict(color="C1", lw=1.0, ls="--", zorder=3),
-}
-
-
-def figures(res: DemoResult) -> dict:
-    """name -> matplotlib figure.
-
-    * ``seat_accelerations``: the unweighted seat-surface accelerations, passive and active
-      in side-by-side columns (same scale per axis), each panel with its ISO 2631-1
-      weighted r.m.s.; the start transient that the ratings skip is shaded.
-    * ``arc_growth``: running ARC (Eq. 84) from t_start.
-    * ``disc_deflections``: the six ARC deflections about their static values over the
-      ARC window t >= t_start, titled by disc and direction with the sign convention.
-    * ``actuator_forces``: the active seat's forces and powers; power = force x relative
-      velocity across the actuator, positive when the actuator does work on the
-      passenger-seat system, negative when it absorbs energy (it acts as a damper).
-    """
-    plt = pyplot()
-    cfg, pm = res.config, res.scene.pm
-    figs = {}
-    t = res.passive.t
+def figures(res: DemoRuns) -> dict:
+    """name -> matplotlib figure of the demo's runs (:func:`ridecomfort_mj.plotting.demo.figures`:
+    seat accelerations, ARC growth, disc deflections, actuator forces)."""
     runs = (("passive", res.passive), ("active", res.active))
-    fig, axes = plt.subplots(3, 2, figsize=(12, 7.5), sharex=True, sharey="row")
-    for row, (k, lab) in enumerate((("ax", "x (forward)"), ("ay", "y (left)"), ("az", "z (up)"))):
-        for col, (name, r) in enumerate(runs):
-            ax = axes[row, col]
-            ax.plot(t, seat_surface_channels(r, cfg.seat)[k], lw=0.6, color=f"C{col}")
-            ax.axvspan(t[0], cfg.t_start, color="0.9", zorder=0)
-            aw = res.summary.get(name, {}).get("a_w_rms", {}).get(k[1])
-            if aw is not None:
-                ax.text(
-                    0.99,
-                    0.95,
-                    f"a_w = {aw:.3g} m/s² (weighted r.m.s., t ≥ {cfg.t_start:g} s)",
-                    transform=ax.transAxes,
-                    ha="right",
-                    va="top",
-                    fontsize=8,
-                    bbox=dict(facecolor="white", alpha=0.8, lw=0),
-                )
-            ax.grid(True, alpha=0.3)
-            if col == 0:
-                ax.set_ylabel(f"a_{lab[0]} [m/s²]\n{lab[2:]}")
-            if row == 0:
-                ax.set_title(f"{name} seat")
-    for ax in axes[-1]:
-        ax.set_xlabel("time [s]")
-    fig.suptitle(
-        f"Seat-surface accelerations, unweighted, {cfg.seat} seat, ISO 8608 class "
-        f"{cfg.road}, {cfg.speed:g} m/s (shaded: before t_start, not rated)"
+    cfg, q0 = res.config, res.scene.pm.q0
+    return demo_plots.figures(
+        res,
+        channels={name: seat_surface_channels(r, cfg.seat) for name, r in runs},
+        arcs={name: arc_of(r, q0, cfg.t_start) for name, r in runs},
+        closed_loop=control.scene_run_as_closed_loop(res.active, res.loop, q0),
     )
-    fig.tight_layout()
-    figs["seat_accelerations"] = fig
-
-    fig, ax = plt.subplots(figsize=(9, 5))
-    for name, r in runs:
-        te, a, tot = arc_of(r, pm.q0, cfg.t_start)
-        ax.plot(te, a, label=f"{name}: {tot:.4g} s", **OVERLAY[name])
-    ax.set_xlabel("time [s]")
-    ax.set_ylabel("ARC(t) [s] (Eq. 84)")
-    ax.set_title(
-        f"ARC growth from t = {cfg.t_start:g} s: the active seat lowers it by "
-        f"{res.summary['arc_reduction_pct']:.1f} %"
-    )
-    ax.grid(True, alpha=0.3)
-    ax.legend()
-    fig.tight_layout()
-    figs["arc_growth"] = fig
-
-    sel = t >= cfg.t_start
-    fig, axes = plt.subplots(2, 3, figsize=(14, 6.5), sharex=True)
-    for ax, term in zip(axes.ravel(), arc.ARC_TERMS_6):
-        unit = "mrad" if term.endswith("rotary") else "mm"
-        for name, r in runs:
-            ax.plot(
-                t[sel], 1e3 * (r.passenger[term][sel] - pm.q0[term]), label=name, **OVERLAY[name]
-            )
-        ax.set_title(deflection_title(term), fontsize=10)
-        ax.set_ylabel(f"q − q0 [{unit}]")
-        ax.grid(True, alpha=0.3)
-    axes[0, 0].legend()
-    for ax in axes[1]:
-        ax.set_xlabel("time [s]")
-    fig.suptitle(
-        f"Disc deflections entering ARC (Eq. 84), about the static deflection q0, "
-        f"over the ARC window t ≥ {cfg.t_start:g} s"
-    )
-    fig.tight_layout()
-    figs["disc_deflections"] = fig
-
-    cl = control.scene_run_as_closed_loop(res.active, res.loop, pm.q0)
-    fig, axes = plt.subplots(2, 1, figsize=(10, 6.5), sharex=True)
-    for i, lab in enumerate(control.ACTUATOR_LABELS):
-        axes[0].plot(t, cl.force[:, i], lw=0.7, label=lab)
-        axes[1].plot(
-            t, cl.power[:, i], lw=0.7, label=f"{lab} (mean {np.mean(cl.power[sel, i]):+.2g} W)"
-        )
-    axes[0].set_ylabel("actuator force [N]")
-    axes[1].set_ylabel("actuator power [W]\n(+ does work, − absorbs)")
-    axes[1].axhline(0.0, color="k", lw=0.6)
-    axes[1].set_xlabel("time [s]")
-    for ax in axes:
-        ax.grid(True, alpha=0.3)
-        ax.legend(ncol=3, fontsize=8)
-    axes[0].set_title("Active seat: F_cH (hip), F_cL (lumbar), F_cT (thorax)")
-    axes[1].set_title(
-        "power = force × relative velocity across the actuator: positive when "
-        "it does work on the passenger-seat system, negative when it absorbs "
-        "energy (mean over t ≥ t_start)",
-        fontsize=8,
-    )
-    fig.tight_layout()
-    figs["actuator_forces"] = fig
-    return figs
 
 
-def strip_deflection(res: DemoResult) -> str:
+def strip_deflection(res: DemoRuns) -> str:
     """The ARC term (Eq. 84) whose dynamic r.m.s. about q0 differs most, relatively,
     between the passive and the active run over t >= t_start: the disc deflection the
     video strip shows."""
@@ -470,7 +342,7 @@ def strip_deflection(res: DemoResult) -> str:
     )
 
 
-def video_strip(res: DemoResult, *, height: int = 180) -> Strip:
+def video_strip(res: DemoRuns, *, height: int = 180) -> Strip:
     """The strip under the passenger video: the running ARC (Eq. 84) of both runs from
     t_start (0 before it) and the disc deflection of :func:`strip_deflection` about its
     static value, passive and active, over the whole run; a cursor marks the video time."""
@@ -504,3 +376,313 @@ def video_strip(res: DemoResult, *, height: int = 180) -> Strip:
         ],
         height=height,
     )
+
+
+# ------------------------------------------------------------------ the demo as one study
+
+#: The parts of the demo after :data:`STAGES`: the videos (rendered by :func:`study`) and
+#: the outputs (metrics, figures, runs and reports, written by ``DemoResult.write_files``).
+STAGE_PASSENGER_VIDEO = "video: passenger passive | active"
+STAGE_CAR_VIDEO = "video: the car"
+STAGE_OUTPUTS = "metrics, plots, report"
+
+# The cost of each part of the demo in wall seconds (per simulated second, per frame): the
+# weights of its progress bar, so that its ETA counts work rather than parts. MEASURED once
+# (never asserted) with the defaults (class A, 25 m/s, 10 s, 480x640 px panels, 30 fps: 300
+# frames a video, car subframes 1) on the project's shared 2-core machine (load ~3),
+# run's timings and render_runs timed around each call: build 0.30 s, design 0.90 s,
+# passive ride 1.25 s, active ride 1.63 s, metrics/figures/runs 3.74 s, passenger video
+# 63.0 s, car video 32.6 s. The videos are ~95 % of the demo.
+COST_SCENE_S = 0.30  # passenger equilibrium and the ride scene
+COST_DESIGN_S = 0.90  # LQR + Kalman design
+COST_PASSIVE_PER_S = 0.125  # passive ride, per simulated second
+COST_ACTIVE_PER_S = 0.163  # active ride (controller in Python per step), per simulated s
+COST_OUTPUTS_S = 3.7  # metrics, figures and the saved runs
+COST_PASSENGER_FRAME_S = 0.21  # passenger video (3 panels + strip), per frame
+COST_CAR_FRAME_S = 0.109  # car video (2W x 9W/8 + road strip), per frame
+
+
+def progress_parts(duration: float, fps: float, *, videos: bool) -> list[tuple[str, float]]:
+    """The demo's parts in order and their expected costs [s] (a progress bar's weights).
+
+    Examples
+    --------
+    >>> [name for name, _ in progress_parts(10.0, 30.0, videos=False)][-1]
+    'metrics, plots, report'
+    """
+    frames = duration * fps
+    parts = [
+        (STAGE_SCENE, COST_SCENE_S),
+        (STAGE_DESIGN, COST_DESIGN_S),
+        (STAGE_PASSIVE, COST_PASSIVE_PER_S * duration),
+        (STAGE_ACTIVE, COST_ACTIVE_PER_S * duration),
+    ]
+    if videos:
+        parts += [
+            (STAGE_PASSENGER_VIDEO, COST_PASSENGER_FRAME_S * frames),
+            (STAGE_CAR_VIDEO, COST_CAR_FRAME_S * frames),
+        ]
+    return [*parts, (STAGE_OUTPUTS, COST_OUTPUTS_S)]
+
+
+@dataclass(frozen=True)
+class VideoOptions:
+    """The demo's videos: passenger panel `size` (W, H) [px] and frame rate `fps` [1/s]
+    (checked by :func:`ridecomfort_mj.render.render_runs`); the car video is 2W x 9W/8."""
+
+    size: tuple[int, int] = (480, 640)
+    fps: float = 30.0
+
+
+def _even(n: int) -> int:
+    return n + (n % 2)
+
+
+@dataclass(frozen=True, eq=False)
+class DemoRide(Result):
+    """The ratings of one ride (passive or active) at the seat surface over t >= t_start."""
+
+    a_w_rms: dict[str, float] = value(unit="m/s^2", doc="ISO 2631-1 weighted, x fwd y left z up")
+    a_v_comfort: float = value(unit="m/s^2", doc="ISO 2631-1 vibration total value")
+    comfort_reaction: list[str] = value(doc="ISO 2631-1 Annex C")
+    bs6841_vdv: float = value(unit="m/s^1.75")
+    vdi2057_k: float = value(unit="1")
+    vdi2057_interpretation: str | None = value()
+    absorbed_power_w: float = value(unit="W")
+    arc: float = value(unit="s", doc="Eq. 84")
+    head_a_w_z: float = value(unit="m/s^2", doc="head, Wk-weighted vertical r.m.s.")
+
+
+@dataclass(frozen=True, eq=False)
+class DemoResult(Result):
+    """``summary.json`` of the demo (its keys as always), with the runs that made it.
+
+    The runs travel with the result (``runs``, never written to JSON): what
+    :meth:`write_files` needs. A result read back with :meth:`from_json` has the numbers
+    only."""
+
+    json_name: ClassVar[str] = "summary.json"
+
+    config: DemoConfig = value()
+    passive: DemoRide = value()
+    active: DemoRide = value()
+    arc_passive: float = value(unit="s", doc="Eq. 84, passive seat")
+    arc_active: float = value(unit="s", doc="Eq. 84, active seat")
+    arc_reduction_pct: float = value(unit="%", doc="100 (1 - ARC active / ARC passive)")
+    observer: Any = value()
+    design: Any = value()
+    comfort_change_pct: dict[str, float] = value(unit="%", doc="active vs passive (READINGS)")
+    tradeoff: str = value()
+    peak_force_n: dict[str, float] = value(unit="N")
+    rms_force_n: dict[str, float] = value(unit="N")
+    peak_power_w: dict[str, float] = value(unit="W")
+    cg_heave_acc_rms: float = value(unit="m/s^2", doc="sprung CG, passive run, t >= t_start")
+    unit_notes: dict[str, str] = value(key="units", doc="what each unit means")
+    videos: dict[str, Any] = value()
+    video_note: str | None = value(default=None, doc="why the videos were skipped")
+    # after the optional video_note, so with defaults (every demo writes them)
+    parameters: dict[str, Any] = value(default=None)
+    versions: dict[str, str] = value(default=None)
+    timings_s: dict[str, float] = value(default=None, unit="s", doc="wall time")
+    parameter_files: dict[str, Any] = value(default=None)
+
+    def to_dict(self) -> dict[str, Any]:
+        """As :meth:`Result.to_dict`; ``video_note`` only when the videos were skipped."""
+        d = super().to_dict()
+        if d["video_note"] is None:
+            del d["video_note"]
+        return d
+
+    @property
+    def runs(self) -> Any:
+        """The demo's runs and rendered videos (ParameterError on a result read from JSON)."""
+        runs = self.__dict__.get("_runs")
+        if runs is None:
+            raise ParameterError("this demo result was read from JSON: it has no runs")
+        return runs
+
+    def summary(self) -> str:
+        """The printed comparison (:func:`format_table`) and why videos were skipped."""
+        return format_table(self.to_dict()) + (f"\n{self.video_note}" if self.video_note else "")
+
+    def plot(self, folder: str | Path) -> list[Path]:
+        """The four figures (:func:`figures`) as PNGs."""
+        return [
+            save_figure(fig, Path(folder) / f"{name}.png")
+            for name, fig in figures(self.runs.runs).items()
+        ]
+
+    def write_files(self, folder: str | Path) -> list[Path]:
+        """The figures, the saved runs (``runs/passive``, ``runs/active``), the videos,
+        report.md and report.html (which embed the figures and video frames)."""
+        folder, r = Path(folder), self.runs
+        res = r.runs
+        pngs = self.plot(folder)
+        for name, run, label in (
+            ("passive", res.passive, "passive seat"),
+            ("active", res.active, "active seat"),
+        ):
+            scene.save_scene_run(
+                folder / "runs" / name, res.scene, run, road_spec=res.road_spec, label=label
+            )
+        videos = []
+        for path in r.video_files:
+            videos.append(Path(shutil.copyfile(path, folder / Path(path).name)))
+        s = self.to_dict()
+        md = report.demo_markdown(s, [p.stem for p in pngs], format_table(s))
+        atomic_write_bytes(folder / "report.md", md.encode())
+        pm, c = res.scene.pm, self.config
+        records = []
+        for label, run, loop in (("passive", res.passive, None), ("active", res.active, res.loop)):
+            cl = control.scene_run_as_closed_loop(run, loop, pm.q0)
+            force, power = (None, None) if loop is None else (cl.force, cl.power)
+            channels = seat_surface_channels(run, c.seat)
+            records.append(report.RideRecord(label, cl.t, channels, cl.signals, force, power))
+        report.demo_report(
+            folder / "report.html",
+            s,
+            records,
+            pngs,
+            q0=pm.q0,
+            cushion_mass=pm.params.seat.cushion_mass,
+            static_mass=sum(v.mass for v in pm.params.segments.values()),
+        )
+        copied = copy_parameter_files(r.parameter_files, folder)
+        return [
+            *pngs,
+            folder / "runs",
+            *videos,
+            folder / "report.md",
+            folder / "report.html",
+            *copied,
+        ]
+
+
+def _render_videos(res: DemoRuns, video: VideoOptions, work: Path, part) -> tuple[dict, str, list]:
+    """The demo's two videos rendered into `work`: (``videos`` record, note, files)."""
+    cfg, (w, h) = res.config, video.size
+    for name, run in (("passive", res.passive), ("active", res.active)):
+        scene.save_scene_run(
+            work / "runs" / name, res.scene, run, road_spec=res.road_spec, label=f"{name} seat"
+        )
+    ok, why = render.gl_available()
+    if not ok:
+        return {}, f"videos skipped: {why}", []
+    videos: dict[str, dict[str, Any]] = {}
+    try:
+        vi = render.render_runs(
+            [work / "runs" / "passive", work / "runs" / "active"],
+            work / "passenger_passive_vs_active.mp4",
+            view="passenger",
+            fps=video.fps,
+            width=w,
+            height=h,
+            overlay=True,
+            difference_gain="auto",
+            strip=video_strip(res, height=_even(max(60, h // 4))),
+            progress=part(STAGE_PASSENGER_VIDEO),
+        )
+        videos["passenger"] = {
+            "file": vi.path.name,
+            "magnify": vi.magnify,
+            "difference_gain": vi.difference_gain,
+            "frames": vi.n_frames,
+            "size": [vi.width, vi.height],
+            "panels": list(vi.panels),
+            "panel_difference": vi.panel_difference,
+        }
+        vc = render.render_runs(
+            [work / "runs" / "passive"],
+            work / "car.mp4",
+            view="car",
+            fps=video.fps,
+            width=2 * w,
+            height=_even(w * 9 // 8),
+            car_magnify="auto",
+            notes=[
+                f"{cfg.speed:g} m/s ({cfg.speed * 3.6:.0f} km/h)",
+                f"ISO 8608 class {cfg.road} road",
+            ],
+            progress=part(STAGE_CAR_VIDEO),
+        )
+        videos["car"] = {
+            "file": vc.path.name,
+            "frames": vc.n_frames,
+            "magnify": vc.magnify,
+            "subframes": vc.subframes,
+            "size": [vc.width, vc.height],
+        }
+    except render.RenderUnavailable as exc:
+        return videos, f"videos skipped: {exc}", [work / v["file"] for v in videos.values()]
+    return videos, "", [vi.path, vc.path]
+
+
+def study(
+    cfg: DemoConfig = DemoConfig(),
+    part=None,
+    *,
+    vehicle_params: vehicle.VehicleParameters | None = None,
+    passenger_params: passenger.PassengerParameters | None = None,
+    seat_params=None,
+    parameter_files: dict | None = None,
+    video: VideoOptions | None = None,
+) -> DemoResult:
+    """The demo as one call: :func:`run`, its ratings and (with `video`) its two videos.
+
+    Parameters
+    ----------
+    cfg : DemoConfig
+    part : callable, optional
+        ``part(name)`` -> the ``progress(done, total, what)`` of part `name` of
+        :func:`progress_parts` (e.g. ``ProgressBar.part``).
+    vehicle_params, passenger_params, seat_params
+        The parameters (default Table 13, the preset of `cfg`, Tables 5 and 9).
+    parameter_files : dict, optional
+        The parameter files by kind (vehicle, seat, passenger), copied into the result.
+    video : VideoOptions, optional
+        Render the passenger and the car videos (None: no videos).
+
+    Returns
+    -------
+    DemoResult
+    """
+    part = part or (lambda name: None)
+
+    def on_run(done: int, total: int, what: str) -> None:  # run's progress, in parts
+        half = total // 2
+        cb = part(what)
+        if cb is not None:
+            first = half if what == STAGE_ACTIVE else 0
+            cb(min(max(done - first, 0), half), half, "ms simulated")
+
+    res = run(cfg, on_run, vehicle_params=vehicle_params, passenger_params=passenger_params)
+    videos, note, files, work = {}, "", [], None
+    if video is not None:
+        work = Path(tempfile.mkdtemp(prefix="ridecomfort-demo-"))
+        videos, note, files = _render_videos(res, video, work, part)
+    s = {
+        **res.summary,
+        "videos": videos,
+        **({"video_note": note} if note else {}),
+        "parameters": {
+            "demo": cfg,
+            "passenger": res.scene.pm.params,
+            "vehicle": res.scene.vparams,
+            "seat_tracks": res.scene.seats,
+        },
+        "versions": versions(),
+        "timings_s": res.timings,
+        "parameter_files": parameter_record(
+            parameter_files or {},
+            {
+                "vehicle": vehicle_params or vehicle.VehicleParameters(),
+                "seat": seat_params or Seat(),
+            },
+        ),
+    }
+    result = DemoResult.from_dict(json.loads(json.dumps(s, default=json_default)))
+    runs = SimpleNamespace(runs=res, video_files=files, parameter_files=parameter_files or {})
+    object.__setattr__(result, "_runs", runs)  # not a field: never written, never compared
+    if work is not None:  # the videos' working folder goes with the result
+        weakref.finalize(result, shutil.rmtree, work, ignore_errors=True)
+    return result
