@@ -132,3 +132,50 @@ def test_demo_bad_road_exits_2_naming_the_value_and_the_classes(tmp_path, capsys
     err = capsys.readouterr().err
     assert "--road must be one of A, B, C, D, E, F, G, H, got 'bump'" in err
     assert not (tmp_path / "summary.json").exists()
+
+
+#: summary.json's keys as `demo` wrote them before the typed result (main, --no-video run).
+FILE_KEYS = [
+    "config", "passive", "active", "arc_passive", "arc_active", "arc_reduction_pct",
+    "observer", "design", "comfort_change_pct", "tradeoff", "peak_force_n", "rms_force_n",
+    "peak_power_w", "cg_heave_acc_rms", "units", "videos", "parameters", "versions",
+    "timings_s", "parameter_files",
+]  # fmt: skip
+
+
+def test_demo_result_reads_and_writes_its_file_byte_for_byte(demo_dir):
+    """The typed DemoResult read from summary.json writes the same text back (every key in
+    its place, every number to the last digit), equals itself after to_json/from_json, and
+    carries the headline numbers typed with their units."""
+    from ridecomfort_mj.errors import ParameterError
+    from ridecomfort_mj.studies.demo import DemoResult
+
+    text = (demo_dir / "summary.json").read_text()
+    r = DemoResult.from_json(text)
+    assert r.to_json() + "\n" == text
+    assert DemoResult.from_json(r.to_json()) == r
+    assert [k for k in json.loads(text) if k != "video_note"] == FILE_KEYS
+    assert r.arc_reduction_pct == pytest.approx(100 * (1 - r.arc_active / r.arc_passive))
+    assert (r.passive.arc, r.active.arc) == (r.arc_passive, r.arc_active)
+    u = r.units()
+    assert (u["arc_passive"], u["arc_reduction_pct"], u["peak_force_n"]) == ("s", "%", "N")
+    assert r.passive.units()["bs6841_vdv"] == "m/s^1.75"
+    with pytest.raises(ParameterError, match="no runs"):
+        r.plot(demo_dir)
+    assert r.summary().splitlines()[0].startswith("Trade-off")
+
+
+def test_demo_study_without_videos_writes_through_the_one_writer(tmp_path):
+    """studies.demo.study + output.write (as the command does): the files of the demo, no
+    video, and the JSON equal to the result."""
+    from ridecomfort_mj import output
+    from ridecomfort_mj.studies import demo
+
+    r = demo.study(demo.DemoConfig(duration=2.2))
+    written = output.write(r, tmp_path / "d", command=["test"], plots=False, echo=None)
+    for name in ("summary.json", "arc_growth.png", "report.md", "report.html", "runs"):
+        assert name in written, name
+    assert not list((tmp_path / "d").glob("*.mp4")) and r.videos == {}
+    back = demo.DemoResult.from_json((tmp_path / "d" / "summary.json").read_text())
+    assert back == r
+    assert {p.name for p in (tmp_path / "d" / "runs").iterdir()} == {"passive", "active"}

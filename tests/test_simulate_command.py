@@ -31,7 +31,12 @@ def test_simulate_writes_summary_signals_and_plots(tmp_path, capsys):
         )
         == 0
     )
-    summary = json.loads((out / "summary.json").read_text())
+    text = (out / "summary.json").read_text()
+    summary = json.loads(text)
+    # the typed result reads the file and writes it back to the byte
+    from ridecomfort_mj.studies.simulate import SimulateResult
+
+    assert SimulateResult.from_json(text).to_json() + "\n" == text
     sig = np.load(out / "signals.npz")
     rms = np.sqrt(np.mean(sig["cg_heave_acc"] ** 2))
     assert summary["cg_heave_acc_rms"] == pytest.approx(rms)

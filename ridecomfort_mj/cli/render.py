@@ -1,13 +1,6 @@
-"""``ridecomfort render``: a saved run (or several, side by side) to an mp4 video.
-
-``ridecomfort render RUN_DIR [RUN_DIR ...] --view passenger|car --magnify 50 --fps 30
---width W --height H --out FILE.mp4`` reads run directories written by
-:func:`ridecomfort_mj.io.runfile.save_run`, rebuilds their models and renders them off-screen
-with :func:`ridecomfort_mj.render.render_runs`. Several run directories are composed left
-to right (e.g. passive | active), each panel W x H and labelled. Exit codes: 0 written,
-2 bad arguments or run files (one-line reason), 3 no off-screen GL or no ffmpeg (the
-reason and the packages to install). This module only does I/O.
-"""
+"""``ridecomfort render RUN_DIR [RUN_DIR ...]``: saved runs (:mod:`ridecomfort_mj.io.runfile`)
+side by side to an mp4 through :func:`ridecomfort_mj.render.render_runs`. Exit codes: 0
+written, 2 bad arguments or run files, 3 no off-screen GL or no ffmpeg."""
 
 from __future__ import annotations
 
@@ -125,8 +118,6 @@ def _check_args(args) -> None:
     if not (math.isfinite(args.fps) and args.fps > 0):
         raise ParameterError(f"--fps must be a positive number, got {args.fps}")
     args.magnify = _magnify(str(args.magnify))
-    if args.magnify != "auto" and not (math.isfinite(args.magnify) and args.magnify > 0):
-        raise ParameterError(f"--magnify must be a positive number or 'auto', got {args.magnify}")
     if args.difference_gain is not None:
         args.difference_gain = _magnify(str(args.difference_gain), "--difference-gain")
     if args.subframes != "auto":
