@@ -1055,7 +1055,9 @@ def demo_report(
     the videos named in ``s["videos"]`` are read from beside `path`."""
     folder = Path(path).parent
     c, videos, note = s["config"], s.get("videos") or {}, s.get("video_note")
-    figs = [(Path(p).read_bytes(), DEMO_CAPTIONS.get(Path(p).stem, Path(p).stem)) for p in figures]
+    figs: list[tuple[object, str]] = [
+        (Path(p).read_bytes(), DEMO_CAPTIONS.get(Path(p).stem, Path(p).stem)) for p in figures
+    ]
     extra = [Section("Time histories", figures=figs)]
     if "passenger" in videos:
         sec = video_section(

@@ -656,7 +656,9 @@ def study(
             cb(min(max(done - first, 0), half), half, "ms simulated")
 
     res = run(cfg, on_run, vehicle_params=vehicle_params, passenger_params=passenger_params)
-    videos, note, files, work = {}, "", [], None
+    videos: dict[str, Any] = {}
+    files: list[Path] = []
+    note, work = "", None
     if video is not None:
         work = Path(tempfile.mkdtemp(prefix="ridecomfort-demo-"))
         videos, note, files = _render_videos(res, video, work, part)

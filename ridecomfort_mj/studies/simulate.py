@@ -605,8 +605,11 @@ def run(
     if cfg.steer_step_deg:
         steer = vehicle.steer_step(math.radians(cfg.steer_step_deg), cfg.steer_step_time)
     x0 = max(0.0, float(rd.x[0]) + params.b + 1.0)  # rear wheels on the profile
-    kw = dict(speed=cfg.speed, duration=cfg.duration, steer=steer, speed_hold=cfg.speed_hold, x0=x0)
+    kw: dict[str, Any] = dict(
+        speed=cfg.speed, duration=cfg.duration, steer=steer, speed_hold=cfg.speed_hold, x0=x0
+    )
     pas = pm = sc = sr = driven_full = table_passenger = None
+    table_run: scene.SceneRun | vehicle.CarRun
     if cfg.mode == "scene":
         pm = passenger.load(cfg.passenger)
         sc = scene.build_scene(pm, vparams=params, seat=cfg.seat, visual=False)
