@@ -142,20 +142,23 @@ def run(args) -> int:
         parameter_files={"vehicle": args.vehicle, "seat": args.seat_params, "passenger": pas},
         arguments={k: v for k, v in vars(args).items() if k != "func"},
     )
-    bar = _common.ProgressBar(f"simulate {args.mode}", duration=args.duration)
-    pbar = _common.ProgressBar("simulate passenger (one-way)", duration=args.duration)
-    try:
-        result = sim.run(cfg, progress=bar, passenger_progress=pbar)
-        bar.finish()
-        pbar.finish()
-    finally:
-        bar.close()
-        pbar.close()
-    for line in result.warning_lines():
-        print(f"ridecomfort simulate: warning: {line}", file=sys.stderr)
-    written = output.write(
-        result, args.out, command=_common.command_line(), plots=cfg.plots, force=args.force
-    )
+    # staged from the start, as before: the folder shows the run under way; a stopped run
+    # leaves nothing in --out
+    with _common.out_folder(args) as stage:
+        bar = _common.ProgressBar(f"simulate {args.mode}", duration=args.duration)
+        pbar = _common.ProgressBar("simulate passenger (one-way)", duration=args.duration)
+        try:
+            result = sim.run(cfg, progress=bar, passenger_progress=pbar)
+            bar.finish()
+            pbar.finish()
+        finally:
+            bar.close()
+            pbar.close()
+        for line in result.warning_lines():
+            print(f"ridecomfort simulate: warning: {line}", file=sys.stderr)
+        written = output.write(
+            result, stage, command=_common.command_line(), plots=cfg.plots, staged=False
+        )
     print(f"wrote {args.out}/: {', '.join(written)}")
     return 0
 
