@@ -506,7 +506,8 @@ class DemoResult(Result):
         return format_table(self.to_dict()) + (f"\n{self.video_note}" if self.video_note else "")
 
     def plot(self, folder: str | Path) -> list[Path]:
-        """The four figures (:func:`figures`) as PNGs."""
+        """The four figures (:func:`figures`) as PNGs. :meth:`write_files` draws them too
+        (the reports embed them): hand the result to ``output.write`` with ``plots=False``."""
         return [
             save_figure(fig, Path(folder) / f"{name}.png")
             for name, fig in figures(self.runs.runs).items()
