@@ -4,26 +4,11 @@ written, 2 bad arguments or run files, 3 no off-screen GL or no ffmpeg."""
 
 from __future__ import annotations
 
-import math
 import sys
-from pathlib import Path
 
 from ridecomfort_mj.cli import _common
-from ridecomfort_mj.errors import ParameterError
 
 VIEWS = ("car", "passenger")
-
-
-def _magnify(text: str, option: str = "--magnify"):
-    if text.strip().lower() == "auto":
-        return "auto"
-    try:
-        value = float(text)
-    except ValueError:
-        value = math.nan
-    if not (math.isfinite(value) and value > 0):
-        raise ParameterError(f"{option} must be a positive number or 'auto', got {text!r}")
-    return value
 
 
 def register(subparsers) -> None:
@@ -104,62 +89,20 @@ def register(subparsers) -> None:
     p.set_defaults(func=run)
 
 
-def _check_args(args) -> None:
-    for name in ("width", "height"):
-        v = getattr(args, name)
-        if v <= 0:
-            raise ParameterError(f"--{name} must be a positive number of pixels, got {v}")
-        if v % 2:
-            raise ParameterError(
-                f"--{name} must be even (H.264 yuv420p, playable everywhere), got {v}"
-            )
-        if v > 4096:
-            raise ParameterError(f"--{name} must be at most 4096 px, got {v}")
-    if not (math.isfinite(args.fps) and args.fps > 0):
-        raise ParameterError(f"--fps must be a positive number, got {args.fps}")
-    args.magnify = _magnify(str(args.magnify))
-    if args.difference_gain is not None:
-        args.difference_gain = _magnify(str(args.difference_gain), "--difference-gain")
-    if args.subframes != "auto":
-        try:
-            args.subframes = int(args.subframes)
-        except ValueError:
-            args.subframes = 0
-        if not 1 <= args.subframes <= 64:
-            raise ParameterError("--subframes must be 'auto' or an integer from 1 to 64")
-    if args.out is not None and Path(args.out).suffix.lower() != ".mp4":
-        raise ParameterError(f"--out must name an .mp4 file, got {args.out!r}")
+#: The options :func:`ridecomfort_mj.render.options.render_dirs` takes as they are.
+OPTIONS = (
+    "view magnify fps width height labels camera overlay difference_gain subframes shadows"
+).split()
 
 
 def run(args) -> int:
     from ridecomfort_mj import render
+    from ridecomfort_mj.render.options import render_dirs
 
-    _check_args(args)
-    labels = None
-    if args.labels is not None:
-        labels = [s.strip() for s in args.labels.split(",")]
-        if len(labels) != len(args.run_dirs):
-            raise ParameterError(
-                f"--labels has {len(labels)} entries for {len(args.run_dirs)} run directories"
-            )
     bar = _common.ProgressBar("render", None)  # n/total frames, on a terminal only
     try:
-        info = render.render_runs(
-            args.run_dirs,
-            args.out,
-            view=args.view,
-            magnify=args.magnify,
-            fps=args.fps,
-            width=args.width,
-            height=args.height,
-            labels=labels,
-            camera=args.camera,
-            shadows=args.shadows,
-            overlay=args.overlay,
-            difference_gain=args.difference_gain,
-            subframes=args.subframes,
-            progress=bar,
-        )
+        options = {k: getattr(args, k) for k in OPTIONS}
+        info = render_dirs(args.run_dirs, args.out, **options, progress=bar)
         bar.finish()
     except render.RenderUnavailable as exc:
         print(f"ridecomfort render: error: {exc}", file=sys.stderr)
