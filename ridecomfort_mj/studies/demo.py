@@ -29,7 +29,7 @@ from ridecomfort_mj.io.atomic import json_default
 from ridecomfort_mj.metrics import arc, iso2631, measured, weighting
 from ridecomfort_mj.passenger.parameters import DEFAULT_PRESET, Seat
 from ridecomfort_mj.plotting import demo as demo_plots
-from ridecomfort_mj.plotting.demo import OVERLAY, deflection_title  # noqa: F401  (re-exported)
+from ridecomfort_mj.plotting.demo import deflection_title
 from ridecomfort_mj.progress import ProgressCallback
 from ridecomfort_mj.progress import check as check_progress
 from ridecomfort_mj.render import Strip, StripPanel
