@@ -1,36 +1,14 @@
-"""``ridecomfort render``: a saved run (or several, side by side) to an mp4 video.
-
-``ridecomfort render RUN_DIR [RUN_DIR ...] --view passenger|car --magnify 50 --fps 30
---width W --height H --out FILE.mp4`` reads run directories written by
-:func:`ridecomfort_mj.io.runfile.save_run`, rebuilds their models and renders them off-screen
-with :func:`ridecomfort_mj.render.render_runs`. Several run directories are composed left
-to right (e.g. passive | active), each panel W x H and labelled. Exit codes: 0 written,
-2 bad arguments or run files (one-line reason), 3 no off-screen GL or no ffmpeg (the
-reason and the packages to install). This module only does I/O.
-"""
+"""``ridecomfort render RUN_DIR [RUN_DIR ...]``: saved runs (:mod:`ridecomfort_mj.io.runfile`)
+side by side to an mp4 through :func:`ridecomfort_mj.render.render_runs`. Exit codes: 0
+written, 2 bad arguments or run files, 3 no off-screen GL or no ffmpeg."""
 
 from __future__ import annotations
 
-import math
 import sys
-from pathlib import Path
 
 from ridecomfort_mj.cli import _common
-from ridecomfort_mj.errors import ParameterError
 
 VIEWS = ("car", "passenger")
-
-
-def _magnify(text: str, option: str = "--magnify"):
-    if text.strip().lower() == "auto":
-        return "auto"
-    try:
-        value = float(text)
-    except ValueError:
-        value = math.nan
-    if not (math.isfinite(value) and value > 0):
-        raise ParameterError(f"{option} must be a positive number or 'auto', got {text!r}")
-    return value
 
 
 def register(subparsers) -> None:
@@ -111,68 +89,20 @@ def register(subparsers) -> None:
     p.set_defaults(func=run)
 
 
-def _check_args(args) -> None:
-    for name in ("width", "height"):
-        v = getattr(args, name)
-        if v <= 0:
-            raise ParameterError(f"--{name} must be a positive number of pixels, got {v}")
-        if v % 2:
-            raise ParameterError(
-                f"--{name} must be even (H.264 yuv420p, playable everywhere), got {v}"
-            )
-        if v > 4096:
-            raise ParameterError(f"--{name} must be at most 4096 px, got {v}")
-    if not (math.isfinite(args.fps) and args.fps > 0):
-        raise ParameterError(f"--fps must be a positive number, got {args.fps}")
-    args.magnify = _magnify(str(args.magnify))
-    if args.magnify != "auto" and not (math.isfinite(args.magnify) and args.magnify > 0):
-        raise ParameterError(f"--magnify must be a positive number or 'auto', got {args.magnify}")
-    if args.difference_gain is not None:
-        args.difference_gain = _magnify(str(args.difference_gain), "--difference-gain")
-    if args.subframes != "auto":
-        try:
-            args.subframes = int(args.subframes)
-        except ValueError:
-            args.subframes = 0
-        if not 1 <= args.subframes <= 64:
-            raise ParameterError("--subframes must be 'auto' or an integer from 1 to 64")
-    if args.out is not None and Path(args.out).suffix.lower() != ".mp4":
-        raise ParameterError(f"--out must name an .mp4 file, got {args.out!r}")
+#: The options :func:`ridecomfort_mj.render.options.render_dirs` takes as they are.
+OPTIONS = (
+    "view magnify fps width height labels camera overlay difference_gain subframes shadows"
+).split()
 
 
 def run(args) -> int:
-    from ridecomfort_mj import io as rio
     from ridecomfort_mj import render
+    from ridecomfort_mj.render.options import render_dirs
 
-    _check_args(args)
-    saved = [rio.load_run(d) for d in args.run_dirs]
-    labels = None
-    if args.labels is not None:
-        labels = [s.strip() for s in args.labels.split(",")]
-        if len(labels) != len(saved):
-            raise ParameterError(
-                f"--labels has {len(labels)} entries for {len(saved)} run directories"
-            )
-    view = args.view or render.default_view(s.kind for s in saved)
-    out = args.out or saved[0].path / f"{view}.mp4"
-    bar = _common.ProgressBar(f"render {view}", None)  # n/total frames, on a terminal only
+    bar = _common.ProgressBar("render", None)  # n/total frames, on a terminal only
     try:
-        info = render.render_runs(
-            saved,
-            out,
-            view=view,
-            magnify=args.magnify,
-            fps=args.fps,
-            width=args.width,
-            height=args.height,
-            labels=labels,
-            camera=args.camera,
-            shadows=args.shadows,
-            overlay=args.overlay,
-            difference_gain=args.difference_gain,
-            subframes=args.subframes,
-            progress=bar,
-        )
+        options = {k: getattr(args, k) for k in OPTIONS}
+        info = render_dirs(args.run_dirs, args.out, **options, progress=bar)
         bar.finish()
     except render.RenderUnavailable as exc:
         print(f"ridecomfort render: error: {exc}", file=sys.stderr)
