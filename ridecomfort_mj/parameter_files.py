@@ -40,6 +40,7 @@ from typing import Any
 from ridecomfort_mj import __version__
 from ridecomfort_mj.errors import ParameterError
 from ridecomfort_mj.io import inputs
+from ridecomfort_mj.io.atomic import atomic_write_bytes
 from ridecomfort_mj.passenger.parameters import PassengerParameters, Seat
 from ridecomfort_mj.provenance import check_value, param_fields, provenance
 from ridecomfort_mj.vehicle.parameters import VehicleParameters
@@ -256,15 +257,48 @@ def as_record(obj) -> dict:
     return {i.name: {"value": i.value, "unit": i.unit, "source": i.source} for i in provenance(obj)}
 
 
+#: Where a result folder keeps copies of the parameter files it ran with.
+PARAMETERS_DIR = "parameters"
+
+
+def parameter_record(sources: Mapping[str, Any], used: Mapping[str, Any]) -> dict:
+    """The ``parameter_files`` record of a result JSON: per kind (vehicle, seat, passenger)
+    the file it came from (``sources``, None: none), its copy in the result folder and, for
+    the kinds in `used`, every field's value, unit and source (:func:`as_record`)."""
+    record = {}
+    for kind in ("vehicle", "seat", "passenger"):
+        path = sources.get(kind)
+        entry: dict[str, Any] = {"file": None, "copy": None}
+        if path is not None:
+            entry = {"file": str(path), "copy": f"{PARAMETERS_DIR}/{kind}.toml"}
+        if kind in used:
+            entry["values"] = as_record(used[kind])
+        record[kind] = entry
+    return record
+
+
+def copy_parameter_files(sources: Mapping[str, Any], folder: Path) -> list[Path]:
+    """Copy the parameter files of `sources` into ``folder/parameters/<kind>.toml``."""
+    written = []
+    for kind, path in sources.items():
+        if path is not None:
+            dest = Path(folder) / PARAMETERS_DIR / f"{kind}.toml"
+            written.append(atomic_write_bytes(dest, Path(path).read_bytes()))
+    return written
+
+
 __all__ = [
     "KINDS",
+    "PARAMETERS_DIR",
     "UNITS",
     "apply_values",
     "as_record",
+    "copy_parameter_files",
     "load_file",
     "load_passenger_file",
     "load_seat_file",
     "load_vehicle_file",
+    "parameter_record",
     "read_toml",
     "template",
     "to_si",

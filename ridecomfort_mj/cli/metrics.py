@@ -39,14 +39,6 @@ def register(subparsers) -> None:
     p.set_defaults(func=run)
 
 
-def exposure_lines(m: dict) -> list[str]:
-    """A(8) and the ISO 2631-5 dose lines (moved to
-    :func:`ridecomfort_mj.metrics.record_evaluation.exposure_lines`; kept for ``simulate``)."""
-    from ridecomfort_mj.metrics import record_evaluation
-
-    return record_evaluation.exposure_lines(m)
-
-
 def run(args) -> int:
     import sys
 

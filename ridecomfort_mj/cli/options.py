@@ -22,12 +22,13 @@ from typing import Any
 
 from ridecomfort_mj.cli import _common
 from ridecomfort_mj.errors import ParameterError
-from ridecomfort_mj.io import atomic_write_bytes, params_dict
+from ridecomfort_mj.io import params_dict
 from ridecomfort_mj.parameter_files import (
-    as_record,
+    copy_parameter_files,
     load_passenger_file,
     load_seat_file,
     load_vehicle_file,
+    parameter_record,
 )
 from ridecomfort_mj.passenger.model import DEFAULT_NECK_READING, NECK_READINGS
 from ridecomfort_mj.passenger.parameters import (
@@ -43,7 +44,6 @@ from ridecomfort_mj.passenger.parameters import (
 from ridecomfort_mj.vehicle.parameters import VehicleParameters
 
 #: Folder of a result where the parameter files used are copied.
-PARAMETERS_DIR = "parameters"
 
 
 def add_passenger_argument(parser) -> None:
@@ -303,25 +303,24 @@ def seat_from_args(args) -> Seat:
 
 
 def copy_param_files(args, out: Path, **used) -> dict:
-    """Copy the parameter files named on the command line into ``out/parameters/``.
+    """Copy the parameter files named on the command line into ``out/parameters/`` and
+    return their record for the result JSON (:func:`ridecomfort_mj.parameter_files.
+    parameter_record`; `used` maps a kind to the parameter object the run used)."""
+    sources = parameter_sources(args)
+    copy_parameter_files(sources, Path(out))
+    return parameter_record(sources, used)
 
-    `used` maps a kind to the parameter object the run used (e.g. ``vehicle=vp``); the
-    returned dict (for the result JSON) records, per kind, the file it came from, its
-    copy and every field's value, unit and source."""
-    record = {}
+
+def parameter_sources(args) -> dict:
+    """The parameter files of the options by kind (vehicle, seat, passenger; None: none,
+    and a passenger preset name is no file)."""
+    out = {}
     for kind, attr in (("vehicle", "vehicle"), ("seat", "seat_params"), ("passenger", "passenger")):
         path = getattr(args, attr, None)
         if kind == "passenger" and (path is None or not is_parameter_file(path)):
             path = None  # a preset name: recorded with the result, nothing to copy
-        entry: dict[str, Any] = {"file": None, "copy": None}
-        if path is not None:
-            dest = Path(out) / PARAMETERS_DIR / f"{kind}.toml"
-            atomic_write_bytes(dest, Path(path).read_bytes())
-            entry = {"file": str(path), "copy": str(dest.relative_to(out))}
-        if kind in used:
-            entry["values"] = as_record(used[kind])
-        record[kind] = entry
-    return record
+        out[kind] = path
+    return out
 
 
 def study_parameter_specs(args) -> tuple[str | dict, dict | None]:

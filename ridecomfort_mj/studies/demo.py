@@ -27,6 +27,7 @@ from ridecomfort_mj.errors import ParameterError
 from ridecomfort_mj.io import atomic_write_bytes, save_figure, versions
 from ridecomfort_mj.io.atomic import json_default
 from ridecomfort_mj.metrics import arc, iso2631, measured, weighting
+from ridecomfort_mj.parameter_files import copy_parameter_files, parameter_record
 from ridecomfort_mj.passenger.parameters import DEFAULT_PRESET, Seat
 from ridecomfort_mj.plotting import demo as demo_plots
 from ridecomfort_mj.plotting.demo import deflection_title
@@ -35,11 +36,7 @@ from ridecomfort_mj.progress import check as check_progress
 from ridecomfort_mj.render import Strip, StripPanel
 from ridecomfort_mj.results import Result, value
 from ridecomfort_mj.scene import SceneRun
-from ridecomfort_mj.studies.simulate import (
-    copy_parameter_files,
-    parameter_record,
-    seat_surface_channels,
-)
+from ridecomfort_mj.studies.simulate import seat_surface_channels
 
 
 @dataclass(frozen=True)

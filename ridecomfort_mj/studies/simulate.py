@@ -34,8 +34,8 @@ from ridecomfort_mj import road as road_mod
 from ridecomfort_mj.errors import ParameterError
 from ridecomfort_mj.io import atomic_write_bytes, export, versions
 from ridecomfort_mj.io.atomic import json_default
-from ridecomfort_mj.io.params import as_record
-from ridecomfort_mj.metrics import locations, passenger_response
+from ridecomfort_mj.metrics import locations, passenger_response, record_evaluation
+from ridecomfort_mj.parameter_files import copy_parameter_files, parameter_record
 from ridecomfort_mj.plotting import simulate as plots
 from ridecomfort_mj.progress import ProgressCallback
 from ridecomfort_mj.results import Result, value
@@ -73,7 +73,6 @@ BASE_BYTES = 2.5e8
 T_START = 1.0
 
 #: Where a result folder keeps the copies of the parameter files it was run with.
-PARAMETERS_DIR = "parameters"
 
 MODES = ("scene", "one-way", "car")
 
@@ -130,32 +129,6 @@ def check_memory(cfg) -> None:
             f"{cfg.duration:g} s at {cfg.speed:g} m/s) but {have / 1e9:.3g} GB are available; "
             f"shorten --duration or lower --speed"
         )
-
-
-def parameter_record(sources: Mapping[str, Any], used: Mapping[str, Any]) -> dict:
-    """The ``parameter_files`` record of a result JSON: per kind (vehicle, seat, passenger)
-    the file it came from (``sources``, None: none), its copy in the result folder and, for
-    the kinds in `used`, every field's value, unit and source (``io.params.as_record``)."""
-    record = {}
-    for kind in ("vehicle", "seat", "passenger"):
-        path = sources.get(kind)
-        entry: dict[str, Any] = {"file": None, "copy": None}
-        if path is not None:
-            entry = {"file": str(path), "copy": f"{PARAMETERS_DIR}/{kind}.toml"}
-        if kind in used:
-            entry["values"] = as_record(used[kind])
-        record[kind] = entry
-    return record
-
-
-def copy_parameter_files(sources: Mapping[str, Any], folder: Path) -> list[Path]:
-    """Copy the parameter files of `sources` into ``folder/parameters/<kind>.toml``."""
-    written = []
-    for kind, path in sources.items():
-        if path is not None:
-            dest = Path(folder) / PARAMETERS_DIR / f"{kind}.toml"
-            written.append(_atomic_write(dest, Path(path).read_bytes()))
-    return written
 
 
 @dataclasses.dataclass(frozen=True)
@@ -376,25 +349,6 @@ def linear_model(pm) -> dict:
     }
 
 
-def exposure_lines(m: Mapping) -> list[str]:
-    """A(8) against Directive 2002/44/EC and the ISO 2631-5 spinal dose, one line each."""
-    out = []
-    d = m.get("daily_exposure")
-    if d:
-        out.append(
-            f"A(8) {d['a8']:.3g} m/s^2 ({d['a8_axis']}, {d['a8_status']} "
-            f"{d['a8_action_value']:g}/{d['a8_limit_value']:g}; Directive 2002/44/EC) over "
-            f"{d['exposure_duration_s'] / 3600:g} h"
-        )
-    s = m.get("iso2631_5")
-    if s:
-        out.append(
-            f"ISO 2631-5:2018 S_ed {s['S_ed_mpa']:.3g} MPa, R {s['risk_factor_R']:.3g} "
-            f"({s['risk_level']} risk; {s['n_peaks']} response peaks)"
-        )
-    return out
-
-
 def summary_lines(s: Mapping) -> list[str]:
     """A one-screen summary of a simulate summary dict (``SimulateResult.to_dict()``)."""
     acc = s["seat_track_acc_rms"]
@@ -422,7 +376,7 @@ def summary_lines(s: Mapping) -> list[str]:
             f"absorbed power {m['absorbed_power_w']:.4g} W"
             + (f"; SEAT z {seat_z:.1f} %" if seat_z is not None else "")
         )
-        lines += exposure_lines(m)
+        lines += record_evaluation.exposure_lines(m)
     contacts = (s.get("passenger") or {}).get("seat_contacts", {})
     if contacts:
         lines.append(
