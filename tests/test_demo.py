@@ -157,7 +157,7 @@ def test_demo_result_reads_and_writes_its_file_byte_for_byte(demo_dir):
     assert [k for k in json.loads(text) if k != "video_note"] == FILE_KEYS
     assert r.arc_reduction_pct == pytest.approx(100 * (1 - r.arc_active / r.arc_passive))
     assert (r.passive.arc, r.active.arc) == (r.arc_passive, r.arc_active)
-    u = r.units()
+    u = r.field_units()
     assert (u["arc_passive"], u["arc_reduction_pct"], u["peak_force_n"]) == ("s", "%", "N")
     assert r.passive.units()["bs6841_vdv"] == "m/s^1.75"
     with pytest.raises(ParameterError, match="no runs"):

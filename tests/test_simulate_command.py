@@ -98,7 +98,7 @@ def test_simulate_result_round_trips_and_keeps_the_file_keys(tmp_path):
     back = sim.SimulateResult.from_json(r.to_json())
     assert back == r and back is not r
     assert list(r.to_dict()) == CAR_KEYS
-    assert r.units()["tyre_normal_force_min"] == "N" and r.units()["timestep"] == "s"
+    assert r.field_units()["tyre_normal_force_min"] == "N" and r.field_units()["timestep"] == "s"
     # the comfort ratings start at T_START: 2.1 s leaves 1.1 s, rated
     assert r.comfort["t_start"] == sim.T_START and r.comfort["seat_pad"]["per_axis"]
     with pytest.raises(Exception, match="no runs"):

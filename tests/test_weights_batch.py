@@ -93,7 +93,7 @@ def test_result_round_trips_and_keeps_the_file_keys(tmp_path):
     r = weights.run(2, out=tmp_path, params=RK4)
     r = dataclasses.replace(r, command="ridecomfort study weights", parameter_files={})
     assert weights.WeightsResult.from_json(r.to_json()) == r
-    assert weights.WeightsResult.units()["wall_s_total"] == "s"
+    assert weights.WeightsResult.field_units()["wall_s_total"] == "s"
     written = output.write(r, tmp_path, command=["ridecomfort"], staged=False, echo=None)
     assert written == ["weights.json", "weights.png"]
     d = json.loads((tmp_path / "weights.json").read_text())
