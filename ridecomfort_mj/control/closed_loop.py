@@ -2,10 +2,13 @@
 
 from __future__ import annotations
 
+import copy
 import ctypes
+import dataclasses
 import time
 from dataclasses import dataclass
 
+import control as ct
 import mujoco
 import numpy as np
 import scipy.linalg as sla
@@ -15,11 +18,20 @@ from ridecomfort_mj import passenger as psg
 from ridecomfort_mj.control import native as native_mod
 from ridecomfort_mj.control.actuators import IDEAL, Actuators
 from ridecomfort_mj.control.lqg import LQGDesign
-from ridecomfort_mj.control.plant import ACTUATOR_LABELS, ARC_TERMS, Plant
-from ridecomfort_mj.errors import ControlDesignError, DivergenceError
+from ridecomfort_mj.control.lqg import design as lqg_design
+from ridecomfort_mj.control.plant import (
+    ACTUATOR_LABELS,
+    ARC_TERMS,
+    PassengerSubsystem,
+    Plant,
+    passenger_subsystem,
+)
+from ridecomfort_mj.errors import ControlDesignError, DivergenceError, ParameterError
 from ridecomfort_mj.metrics import arc as arc_mod
 from ridecomfort_mj.metrics import iso2631, measured
 from ridecomfort_mj.metrics.weighting import apply_weighting
+from ridecomfort_mj.passenger import etd
+from ridecomfort_mj.passenger import native as etd_native
 from ridecomfort_mj.passenger.drive import RUNAWAY_ROTATION, RUNAWAY_TRANSLATION, check_runaway  # noqa: F401
 from ridecomfort_mj.progress import ProgressCallback
 from ridecomfort_mj.simcheck import check_warnings
@@ -93,6 +105,94 @@ def compensator(lqg: LQGDesign, h: float) -> Compensator:
     )
 
 
+#: Steppers of :func:`run_closed_loop`: the plant's own step (``"rk4"``: ``mj_step``, the
+#: model's integrator) or the passenger's exponential-Euler step (``"etd"``,
+#: :mod:`ridecomfort_mj.passenger.etd`; issue 21).
+STEPPERS = ("rk4", "etd")
+
+
+def zoh_subsystem(sub: PassengerSubsystem, h: float) -> PassengerSubsystem:
+    """The continuous passenger subsystem `sub` sampled at `h` [s] with a zero-order hold
+    on every input (forces, seat-track accelerations, pitch angle).
+
+    This is the exact discrete model of what the ETD stepper does to the linear plant
+    (u held over the step, x_{k+1} = e^{hA} x_k + h φ₁(hA) B u_k), so a controller
+    designed on it is discretised at the ETD step, as the default discrete design
+    (differences of ``mj_step``, :func:`ridecomfort_mj.control.plant.passenger_subsystem`)
+    is discretised at the model's RK4 step. ``dropped_coupling`` keeps the continuous
+    value [1/s², 1/s].
+
+    Parameters
+    ----------
+    sub : PassengerSubsystem
+        Continuous (``passenger_subsystem(pm, "continuous")``).
+    h : float
+        Sample time [s], > 0.
+
+    Returns
+    -------
+    PassengerSubsystem
+        The same states, inputs and outputs, ``dt`` = h.
+    """
+    if sub.dt:
+        raise ControlDesignError("zoh_subsystem needs a continuous subsystem (kind='continuous')")
+    if not (np.isfinite(h) and h > 0):
+        raise ParameterError(f"the sample time must be a positive number of seconds, got {h}")
+    sys_d = ct.c2d(sub.sys, float(h), method="zoh")
+    sys_d = ct.ss(
+        sys_d.A,
+        sys_d.B,
+        sys_d.C,
+        sys_d.D,
+        float(h),
+        states=sub.sys.state_labels,
+        inputs=sub.sys.input_labels,
+        outputs=sub.sys.output_labels,
+        name=sub.sys.name.replace("continuous", "zoh"),
+    )
+    return dataclasses.replace(sub, sys=sys_d)
+
+
+def at_timestep(pm: psg.PassengerModel, h: float) -> psg.PassengerModel:
+    """The same passenger (same equilibrium, same parameters) with model timestep `h` [s]:
+    the plant of an ETD closed loop at h (``one_way_plant(at_timestep(pm, h), inp)``). Its
+    RK4 stability limit is not checked: only the ETD stepper may run it beyond that."""
+    if not (np.isfinite(h) and h > 0):
+        raise ParameterError(f"timestep must be a positive number of seconds, got {h}")
+    m = copy.deepcopy(pm.model)
+    m.opt.timestep = float(h)
+    return dataclasses.replace(pm, model=m)
+
+
+def etd_design(pm: psg.PassengerModel, h: float, **design_kwargs) -> LQGDesign:
+    """The LQG design (:func:`ridecomfort_mj.control.design`, any of its keywords) on the
+    passenger subsystem linearized in continuous time and sampled at the ETD step `h` [s]
+    with a zero-order hold (:func:`zoh_subsystem`): the LQR and the Kalman observer run at
+    the ETD step's sample rate. Use it with ``run_closed_loop(..., stepper="etd")`` on a
+    plant whose model timestep is `h` (:func:`at_timestep`)."""
+    sub = zoh_subsystem(passenger_subsystem(pm, "continuous"), h)
+    return lqg_design(pm, "discrete", subsystem=sub, **design_kwargs)
+
+
+def _etd_step(P: etd.Propagators, h: float):
+    """One ETD step of :func:`ridecomfort_mj.passenger.etd.rollout_numpy` as a plant step
+    ``step(model, data)`` (ctrl already written): afterwards ``data.sensordata`` holds the
+    sensors at the step's start state, as after ``mj_step``."""
+    nv = P.model.nv
+    f = np.empty(2 * nv)
+
+    def step(m, d):
+        mujoco.mj_forward(m, d)
+        f[:nv] = d.qvel
+        f[nv:] = d.qacc
+        dx = P(etd.engagement(m, d, P.one_sided)) @ f
+        mujoco.mj_integratePos(m, d.qpos, dx[:nv], 1.0)
+        d.qvel[:] += dx[nv:]
+        d.time += h
+
+    return step
+
+
 @dataclass(frozen=True)
 class ClosedLoopRun:
     """A closed-loop (or passive) run. Arrays are per step k (state x_k at ``t[k]``).
@@ -159,6 +259,7 @@ def run_closed_loop(
     record_state: bool = False,
     progress: ProgressCallback | None = None,
     native: bool | None = None,
+    stepper: str = "rk4",
 ) -> ClosedLoopRun:
     """Run the nonlinear plant with the observer-based controller in the loop (Eq. 89).
 
@@ -191,11 +292,30 @@ def run_closed_loop(
         no ``state_feedback``; no other control callback installed) and the library
         builds, else this Python loop (the reference). ``False``: the Python loop. The
         two agree to round-off (the order of the sums in K x̂ and M z; tested to 1e-12).
+    stepper : {"rk4", "etd"}
+        ``"rk4"`` (default): the plant's step (``mj_step``). ``"etd"``: the switched
+        exponential-Euler step of the passenger (:mod:`ridecomfort_mj.passenger.etd`: one
+        ``mj_forward`` per step, so muscles, pads, contacts and the seat actuators are
+        MuJoCo's; the applied force u is held over the step) at the plant model's
+        timestep h, which may exceed RK4's limit: build the plant at h
+        (:func:`at_timestep`) and the controller at h (:func:`etd_design`, or a continuous
+        design). Native: the passenger's C ETD loop with the same ``mjcb_control``
+        filter, called once per step (bit-identical to the Python loop).
     """
+    if stepper not in STEPPERS:
+        raise ParameterError(f"stepper must be one of {', '.join(STEPPERS)}, got {stepper!r}")
     m = plant.model
     data = plant.reset()
     h = m.opt.timestep
     n = plant.n_steps
+    P = None
+    if stepper == "etd":
+        if plant.step is not mujoco.mj_step:
+            raise ControlDesignError(
+                "stepper='etd' replaces mj_step; this plant steps with its own function"
+            )
+        P = etd.Propagators(m, data.qpos.copy(), h)
+    step = plant.step if P is None else _etd_step(P, h)
     comp = None
     if controller is not None:
         comp = controller if isinstance(controller, Compensator) else compensator(controller, h)
@@ -245,6 +365,8 @@ def run_closed_loop(
         plant, comp, state_feedback, use_w if comp else False
     ):
         lib = native_mod.library()
+        if P is not None and etd_native.library() is None:
+            lib = None
     if native and lib is None:
         raise ControlDesignError(
             "native=True: the native closed loop does not apply to this run "
@@ -255,7 +377,7 @@ def run_closed_loop(
     t_wall = time.perf_counter()
     if lib is not None:
         xh_init = xh if comp is not None else None
-        _step_native(
+        (_step_native if P is None else _step_native_etd)(
             lib,
             plant,
             data,
@@ -271,6 +393,7 @@ def run_closed_loop(
             xh_rec,
             what,
             progress,
+            P,
         )
     for k in range(n if lib is None else 0):
         qpos[k] = data.qpos
@@ -291,7 +414,7 @@ def run_closed_loop(
         if comp is not None and use_w:
             assert plant.disturbance is not None  # checked (ControlDesignError) above
             w_k = plant.disturbance(data, k)
-        plant.step(m, data)
+        step(m, data)
         # sensors and actuator quantities were evaluated at the step's start state x_k
         row = data.sensordata
         sens[k] = row
@@ -353,6 +476,68 @@ def _native_applies(
     return True
 
 
+def _filter_entry(lib, plant, data, comp, actuators, xh0, use_applied, f_cmd, f_app, xh_rec, cps):
+    """The native ``rc_filter`` of one run (registered; `cps` calls of the control callback
+    per step) and the arrays C reads, to keep alive while it runs."""
+    m = plant.model
+    h = m.opt.timestep
+    use_w = comp.Gamma_w is not None
+    nx = comp.nstates
+    Gw = [] if comp.Gamma_w is None else [comp.Gamma_w]  # the w columns, when use_w
+    M = np.ascontiguousarray(np.hstack([comp.Phi, comp.Gamma_u, comp.Gamma_y, *Gw]), np.float64)
+    K = comp.K  # C-contiguous float64 (_native_applies): as the Python loop's K @ x̂
+    y_eq = np.ascontiguousarray(comp.y_eq, float)
+    reads = plant.disturbance_reads if use_w else ()
+    assert reads is not None  # _native_applies checked disturbance_reads when use_w
+    w_src = np.array([1 if s == "qpos" else 0 for s, _ in reads] or [0], np.int32)
+    w_idx = np.array([i for _, i in reads] or [0], np.int32)
+    dyn = actuators.dynamics(h)
+    dbuf = np.zeros((dyn.nd + 1, 3))
+    xh = np.array(xh0, float)
+    z = np.zeros(M.shape[1])
+    keep = (M, K, y_eq, w_src, w_idx, dbuf, xh, z)  # alive while C reads them
+    e = native_mod.FilterEntry()
+    e.model, e.data = m._address, data._address
+    e.nx, e.nw, e.gemv = nx, len(reads), native_mod.numpy_gemv()
+    e.M, e.K, e.y_eq = M.ctypes.data, K.ctypes.data, y_eq.ctypes.data
+    e.act[:] = [int(i) for i in plant.actuator_ids]
+    e.meas[:] = [int(i) for i in plant.measurement_adr]
+    e.w_src, e.w_idx = w_src.ctypes.data, w_idx.ctypes.data
+    e.use_applied = int(use_applied)
+    e.calls_per_step = cps
+    e.nd, e.dbuf = dyn.nd, dbuf.ctypes.data
+    if dyn.pade_c is not None:
+        e.has_pade, e.pade_c = 1, dyn.pade_c
+    if dyn.lag_a is not None:
+        e.has_lag, e.lag_a = 1, dyn.lag_a
+    if dyn.lim is not None:
+        e.has_lim = 1
+        e.lim[:] = [float(v) for v in dyn.lim]
+    e.push = int(dyn.push)
+    e.xh, e.z = xh.ctypes.data, z.ctypes.data
+    e.n = plant.n_steps
+    e.rec_xh, e.rec_cmd, e.rec_app = (xh_rec.ctypes.data, f_cmd.ctypes.data, f_app.ctypes.data)
+    if lib.rc_register(ctypes.byref(e)) < 0:
+        raise RuntimeError("native closed loop: too many runs registered at once")
+    return e, keep
+
+
+def _check_filter_calls(entry, n: int) -> None:
+    if entry is not None and (entry.steps != n or entry.calls != n * entry.calls_per_step):
+        raise RuntimeError(
+            f"native closed loop: {entry.steps} filter steps and {entry.calls} "
+            f"calls for {n} steps (a MuJoCo call other than the stepper's ran the callback)"
+        )
+
+
+def _drive_ctrl(plant: Plant, data: mujoco.MjData) -> np.ndarray:
+    assert plant.input_ctrl is not None  # _native_applies checked it
+    ids, values = plant.input_ctrl
+    ctrl = np.tile(data.ctrl, (plant.n_steps, 1))
+    ctrl[:, ids] = values
+    return ctrl
+
+
 def _step_native(
     lib,
     plant: Plant,
@@ -369,6 +554,7 @@ def _step_native(
     xh_rec,
     what: str,
     progress,
+    P=None,
 ) -> None:
     """The Python loop's steps in C: ``mujoco.rollout`` chunks of :data:`CHUNK` steps from
     the full physics state (and warm start) of `data`, the seat-track inputs as the
@@ -377,55 +563,17 @@ def _step_native(
     m = plant.model
     h = m.opt.timestep
     n = plant.n_steps
-    assert plant.input_ctrl is not None  # _native_applies checked it
-    ids, values = plant.input_ctrl
-    ctrl = np.tile(data.ctrl, (n, 1))
-    ctrl[:, ids] = values
+    ctrl = _drive_ctrl(plant, data)
     spec = mujoco.mjtState.mjSTATE_FULLPHYSICS
     state = np.empty(mujoco.mj_stateSize(m, spec))
     q_at = mujoco.mj_stateSize(m, mujoco.mjtState.mjSTATE_TIME)
     v_at = q_at + m.nq
     entry = keep = None
     if comp is not None:
-        use_w = comp.Gamma_w is not None
-        nx = comp.nstates
-        Gw = [] if comp.Gamma_w is None else [comp.Gamma_w]  # the w columns, when use_w
-        M = np.ascontiguousarray(np.hstack([comp.Phi, comp.Gamma_u, comp.Gamma_y, *Gw]), np.float64)
-        K = comp.K  # C-contiguous float64 (_native_applies): as the Python loop's K @ x̂
-        y_eq = np.ascontiguousarray(comp.y_eq, float)
-        reads = plant.disturbance_reads if use_w else ()
-        assert reads is not None  # _native_applies checked disturbance_reads when use_w
-        w_src = np.array([1 if s == "qpos" else 0 for s, _ in reads] or [0], np.int32)
-        w_idx = np.array([i for _, i in reads] or [0], np.int32)
-        dyn = actuators.dynamics(h)
-        dbuf = np.zeros((dyn.nd + 1, 3))
-        xh = np.array(xh0, float)
-        z = np.zeros(M.shape[1])
-        keep = (M, K, y_eq, w_src, w_idx, dbuf, xh, z)  # alive while C reads them
-        e = native_mod.FilterEntry()
-        e.model, e.data = m._address, data._address
-        e.nx, e.nw, e.gemv = nx, len(reads), native_mod.numpy_gemv()
-        e.M, e.K, e.y_eq = M.ctypes.data, K.ctypes.data, y_eq.ctypes.data
-        e.act[:] = [int(i) for i in plant.actuator_ids]
-        e.meas[:] = [int(i) for i in plant.measurement_adr]
-        e.w_src, e.w_idx = w_src.ctypes.data, w_idx.ctypes.data
-        e.use_applied = int(use_applied)
-        e.calls_per_step = 4 if m.opt.integrator == mujoco.mjtIntegrator.mjINT_RK4 else 1
-        e.nd, e.dbuf = dyn.nd, dbuf.ctypes.data
-        if dyn.pade_c is not None:
-            e.has_pade, e.pade_c = 1, dyn.pade_c
-        if dyn.lag_a is not None:
-            e.has_lag, e.lag_a = 1, dyn.lag_a
-        if dyn.lim is not None:
-            e.has_lim = 1
-            e.lim[:] = [float(v) for v in dyn.lim]
-        e.push = int(dyn.push)
-        e.xh, e.z = xh.ctypes.data, z.ctypes.data
-        e.n = n
-        e.rec_xh, e.rec_cmd, e.rec_app = (xh_rec.ctypes.data, f_cmd.ctypes.data, f_app.ctypes.data)
-        if lib.rc_register(ctypes.byref(e)) < 0:
-            raise RuntimeError("native closed loop: too many runs registered at once")
-        entry = e
+        cps = 4 if m.opt.integrator == mujoco.mjtIntegrator.mjINT_RK4 else 1
+        entry, keep = _filter_entry(
+            lib, plant, data, comp, actuators, xh0, use_applied, f_cmd, f_app, xh_rec, cps
+        )
         prev = mujoco.get_mjcb_control()
         mujoco.set_mjcb_control(lib.control)
     try:
@@ -452,11 +600,62 @@ def _step_native(
         if entry is not None:
             mujoco.set_mjcb_control(prev)
             lib.rc_unregister(ctypes.byref(entry))
-    if entry is not None and (entry.steps != n or entry.calls != n * entry.calls_per_step):
-        raise RuntimeError(
-            f"native closed loop: {entry.steps} filter steps and {entry.calls} "
-            f"calls for {n} steps (a MuJoCo call other than mj_step ran the callback)"
+    _check_filter_calls(entry, n)
+    del keep
+
+
+def _step_native_etd(
+    lib,
+    plant: Plant,
+    data: mujoco.MjData,
+    comp: Compensator | None,
+    actuators: Actuators,
+    xh0,
+    use_applied: bool,
+    sens,
+    qpos,
+    qvel,
+    f_cmd,
+    f_app,
+    xh_rec,
+    what: str,
+    progress,
+    P=None,
+) -> None:
+    """The Python loop's ETD steps in C: the passenger's ETD loop
+    (:func:`ridecomfort_mj.passenger.native.rollout`, chunks of :data:`CHUNK` steps) with
+    the native filter as ``mjcb_control``, called once per step in the step's
+    ``mj_forward`` at x_k (after the position sensors, before the actuation)."""
+    m = plant.model
+    h = m.opt.timestep
+    n = plant.n_steps
+    ctrl = _drive_ctrl(plant, data)
+    entry = keep = None
+    q_start, v_start = data.qpos.copy(), data.qvel.copy()
+    if comp is not None:
+        entry, keep = _filter_entry(
+            lib, plant, data, comp, actuators, xh0, use_applied, f_cmd, f_app, xh_rec, 1
         )
+        prev = mujoco.get_mjcb_control()
+        mujoco.set_mjcb_control(lib.control)
+
+    def on_chunk(done):
+        check_warnings(data, plant.t0 + done * h, what)
+        if progress is not None:
+            progress(done, n, "closed-loop steps")
+
+    try:
+        out = etd_native.rollout(m, data, ctrl, P, h, chunk=CHUNK, on_chunk=on_chunk)
+    finally:
+        if entry is not None:
+            mujoco.set_mjcb_control(prev)
+            lib.rc_unregister(ctypes.byref(entry))
+    assert out is not None  # run_closed_loop checked the library
+    q_after, v_after, sd = out
+    qpos[0], qvel[0] = q_start, v_start
+    qpos[1:], qvel[1:] = q_after[:-1], v_after[:-1]
+    sens[:] = sd
+    _check_filter_calls(entry, n)
     del keep
 
 

@@ -25,7 +25,7 @@ from ridecomfort_mj import native_build
 from ridecomfort_mj.passenger import etd
 
 SOURCE = Path(__file__).with_name("etd.c")
-ABI_VERSION = 1
+ABI_VERSION = 2
 
 _P = ctypes.c_void_p
 _L = ctypes.c_longlong
@@ -54,6 +54,8 @@ class EtdEntry(ctypes.Structure):
         ("need_mode", _L),
         ("f", _P),
         ("dx", _P),
+        ("n_end", _L),
+        ("resume", _I),
     ]
 
 
@@ -91,9 +93,17 @@ def rollout(
     ctrl: np.ndarray,
     P: np.ndarray | etd.Propagators,
     h: float,
+    *,
+    chunk: int | None = None,
+    on_chunk=None,
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
     """:func:`ridecomfort_mj.passenger.etd.rollout_numpy` in C (same arguments, same
-    results bit for bit), or ``None`` when the library is unavailable."""
+    results bit for bit), or ``None`` when the library is unavailable.
+
+    With `chunk`, the C loop returns to Python every `chunk` steps and calls
+    ``on_chunk(steps done)`` (warnings, progress); the steps are the same. An installed
+    ``mjcb_control`` callback runs once per step, in the step's ``mj_forward`` (the closed
+    loop's filter, :func:`ridecomfort_mj.control.closed_loop.run_closed_loop`)."""
     lib = library()
     if lib is None:
         return None
@@ -124,12 +134,21 @@ def rollout(
     e.gemv = native_build.numpy_gemv()
     e.n_one_sided, e.one_sided = len(one_sided), one_sided.ctypes.data
     e.f, e.dx = f.ctypes.data, dx.ctypes.data
+    e.resume = 0
+    step = n if chunk is None else max(1, int(chunk))
+    end = min(step, n)
     while True:
         key_arr = np.array(keys, dtype=np.int64)
         ptr_arr = np.array([m.ctypes.data for m in mats], dtype=np.uintp)
         e.n_modes, e.mode_keys, e.mode_P = len(keys), key_arr.ctypes.data, ptr_arr.ctypes.data
-        if lib.rc_etd_run(ctypes.byref(e)) >= n:
-            break
+        e.n_end = end
+        if lib.rc_etd_run(ctypes.byref(e)) >= end:
+            if on_chunk is not None:
+                on_chunk(end)
+            if end >= n:
+                break
+            end = min(end + step, n)
+            continue
         if not isinstance(P, etd.Propagators):  # pragma: no cover - the fixed key is always 0
             raise RuntimeError("ETD: no propagator for the engagement pattern")
         keys.append(int(e.need_mode))

@@ -10,8 +10,11 @@
  *   record qpos, qvel.
  *
  * When the step's engagement pattern has no propagator yet, the loop returns with
- * need_mode set and k at that step; Python computes P for it and calls again (step k
- * is redone from the same state: the same result). Built with -ffp-contract=off; the
+ * need_mode set, k at that step and `resume` set; Python computes P for it and calls
+ * again, and step k goes on from its mj_forward's results (kept in mjData: the forward
+ * is not repeated, so an mjcb_control filter installed by the closed loop sees exactly
+ * one call per step). `n_end` (<= n) is where this call stops, so a caller can step in
+ * chunks (warnings, progress) and continue. Built with -ffp-contract=off; the
  * matrix-vector product is the very dgemv NumPy's matmul calls, so the runs are
  * bit-identical to the NumPy loop (tests/test_timestep.py).
  */
@@ -44,25 +47,31 @@ typedef struct {
   long long need_mode;       /* out: the pattern that has no propagator */
   double* f;                 /* 2 nv scratch */
   double* dx;                /* 2 nv scratch */
+  long long n_end;           /* stop before this step (<= n) */
+  int resume;                /* in and out: step k's mj_forward has been done already */
 } rc_etd;
 
-int rc_abi_version(void) { return 1; }
+int rc_abi_version(void) { return 2; }
 int rc_entry_size(void) { return (int)sizeof(rc_etd); }
 /* open_library's ABI check declares these; the stepper keeps no registry */
 int rc_register(rc_etd* e) { (void)e; return 0; }
 void rc_unregister(rc_etd* e) { (void)e; }
 
-/* Steps from e->k to e->n; returns e->n when done, else the step that needs a propagator
- * for e->need_mode. */
+/* Steps from e->k to e->n_end; returns e->n_end when done, else the step that needs a
+ * propagator for e->need_mode (with e->resume set). */
 long long rc_etd_run(rc_etd* e) {
   const mjModel* m = e->model;
   mjData* d = e->data;
   const int nv = m->nv, nq = m->nq, nu = m->nu, ns = m->nsensordata;
   const long long n2 = 2 * (long long)nv;
-  for (; e->k < e->n; e->k++) {
+  const long long n_end = e->n_end < e->n ? e->n_end : e->n;
+  for (; e->k < n_end; e->k++) {
     const long long k = e->k;
-    memcpy(d->ctrl, e->ctrl + k * nu, sizeof(mjtNum) * nu);
-    mj_forward(m, d);
+    if (!e->resume) {
+      memcpy(d->ctrl, e->ctrl + k * nu, sizeof(mjtNum) * nu);
+      mj_forward(m, d);
+    }
+    e->resume = 0;
     long long key = 0;
     for (int i = 0; i < e->n_one_sided; i++) {
       if (d->actuator_force[e->one_sided[i]] != 0.0) key |= 1LL << i;
@@ -76,6 +85,7 @@ long long rc_etd_run(rc_etd* e) {
     }
     if (P == NULL) {
       e->need_mode = key;
+      e->resume = 1;
       return k;
     }
     memcpy(e->sens_out + k * ns, d->sensordata, sizeof(mjtNum) * ns);
@@ -89,5 +99,5 @@ long long rc_etd_run(rc_etd* e) {
     memcpy(e->qpos_out + k * nq, d->qpos, sizeof(mjtNum) * nq);
     memcpy(e->qvel_out + k * nv, d->qvel, sizeof(mjtNum) * nv);
   }
-  return e->n;
+  return n_end;
 }
