@@ -321,10 +321,11 @@ def run_closed_loop(
         comp = controller if isinstance(controller, Compensator) else compensator(controller, h)
     ids = plant.actuator_ids
     madr = plant.measurement_adr
-    qadr, dadr = _passenger_state_index(m)
+    need_state = state_feedback or record_state
+    # the passenger's joints, only where the true state is used (a plant may be another model)
+    qadr, dadr = _passenger_state_index(m) if need_state else (np.zeros(0, int),) * 2
     if x_eq is None:
         x_eq = np.concatenate([data.qpos[qadr], np.zeros(len(dadr))])
-    need_state = state_feedback or record_state
     dyn = actuators.dynamics(h)
     use_applied = actuators.observer_input == "applied"
 

@@ -30,10 +30,12 @@ import copy
 import dataclasses
 from typing import Any
 
+import mujoco
 import numpy as np
 from scipy import signal
 
-from ridecomfort_mj import passenger, road, scene, vehicle
+from ridecomfort_mj import control, passenger, road, scene, vehicle
+from ridecomfort_mj.control import closed_loop
 from ridecomfort_mj.errors import DivergenceError, ParameterError
 from ridecomfort_mj.metrics import arc, iso2631, weighting
 from ridecomfort_mj.studies.transmissibility import RoughRide, rough_ride_input
@@ -432,3 +434,127 @@ def etd_checks(
                     progress(len(rows), total, f"{name} {1e3 * h:g} ms")
                 rows.append(check_etd(h, inputs[rd], models[beta], label=name, stepper=stepper))
     return rows
+
+
+# ---------------------------------------------------------------------------------------
+# the closed loop (active seat, LQG) with the ETD stepper against RK4 at h / 8 (issue 21)
+# ---------------------------------------------------------------------------------------
+
+#: Excitations of the closed-loop check (classes A-D and the bump: where the passenger's
+#: ETD check passes; class E fails it already without control, docs/speed.md).
+CLOSED_LOOP_ROADS = ("A", "B", "C", "D", "bump")
+
+
+def closed_loop_figures(pm: passenger.PassengerModel, run, t_start: float) -> dict:
+    """:func:`etd_figures` of a closed-loop run plus the r.m.s. of each seat actuator's
+    applied force (``force_<hip|lumbar|thorax>_rms``; active runs only) over t >= t_start."""
+    out = etd_figures(pm, run.t, run.signals, t_start)
+    sel = _after(run.t, t_start)
+    if np.any(run.force):
+        for i, lab in enumerate(control.ACTUATOR_LABELS):
+            out[f"force_{lab}_rms"] = _rms(run.force[sel, i])
+    return out
+
+
+def substep_plant(plant: control.Plant, divisor: int) -> control.Plant:
+    """`plant` stepped by `divisor` RK4 steps of h / divisor per step of h, the inputs and
+    the applied force held over them (the zero-order hold of the sampled controller); the
+    sensors after a step are those at its start state, as after one ``mj_step``. The
+    reference of :func:`check_closed_loop_against_reference`: the same sampled-data loop
+    (controller, actuator dynamics and input at h), only the plant integrated finer."""
+    m_ref = copy.deepcopy(plant.model)
+    m_ref.opt.timestep = plant.model.opt.timestep / divisor
+    m_ref.opt.integrator = mujoco.mjtIntegrator.mjINT_RK4
+
+    def step(m, d):
+        mujoco.mj_forward(m, d)
+        s = d.sensordata.copy()
+        for _ in range(divisor):
+            mujoco.mj_step(m_ref, d)
+        d.sensordata[:] = s
+
+    return dataclasses.replace(plant, step=step, name=f"{plant.name}, RK4 at h/{divisor}")
+
+
+def check_closed_loop_against_reference(
+    timestep: float,
+    inp: passenger.SeatTrackInput,
+    pm: passenger.PassengerModel,
+    *,
+    stepper: str = "etd",
+    lqg=None,
+    label: str | None = None,
+    t_start: float = 1.0,
+) -> Convergence:
+    """The active seat (spec LQG) on `inp`, the plant stepped by `stepper` ("etd" or "rk4")
+    at `timestep` h, against the same loop with the plant stepped by RK4 at h / 8
+    (:func:`substep_plant`). The controller is `lqg` (default
+    :func:`ridecomfort_mj.control.closed_loop.etd_design` at h: LQR and Kalman observer
+    on the zero-order-hold model at h) in both runs, so the change measures the plant
+    integration alone. Figures: :func:`closed_loop_figures` (ARC, 24 disc r.m.s., seat
+    track and head a_w, the three actuator force r.m.s.)."""
+    label = label or f"closed loop ({stepper})"
+    h_ref = timestep / ETD_REFERENCE_DIVISOR
+    pm_h = closed_loop.at_timestep(pm, timestep)
+    lqg = closed_loop.etd_design(pm, timestep) if lqg is None else lqg
+    plant = control.one_way_plant(pm_h, inp)
+    ref = control.run_closed_loop(substep_plant(plant, ETD_REFERENCE_DIVISOR), lqg)
+    try:
+        run = control.run_closed_loop(plant, lqg, stepper=stepper)
+    except DivergenceError as exc:
+        return Convergence(label, timestep, h_ref, {}, diverged=str(exc))
+    ch = _changes(closed_loop_figures(pm, run, t_start), closed_loop_figures(pm, ref, t_start))
+    if not all(np.isfinite(v) for v in ch.values()):
+        return Convergence(label, timestep, h_ref, {}, diverged="non-finite figures")
+    return Convergence(label, timestep, h_ref, ch)
+
+
+def closed_loop_checks(
+    timesteps=(1e-3, 2e-3),
+    *,
+    roads=CLOSED_LOOP_ROADS,
+    duration: float = 6.0,
+    steppers=("etd",),
+    params=None,
+    progress=None,
+) -> list[Convergence]:
+    """:func:`check_closed_loop_against_reference` on each of `roads` (the car's
+    rear-right seat track at 25 m/s, :func:`etd_seat_input`) at each of `timesteps` [s]
+    and `steppers`, the default passenger (or `params`). Labels ``closed loop <stepper>,
+    <excitation>``."""
+    pm = passenger.load(params if params is not None else passenger.passenger_preset(None))
+    rows: list[Convergence] = []
+    total = len(roads) * len(timesteps) * len(steppers)
+    for rd in roads:
+        inp = etd_seat_input(rd, duration)
+        name = f"class {rd}" if rd != "bump" else "bump"
+        for stepper in steppers:
+            for h in timesteps:
+                label = f"closed loop {stepper}, {name}"
+                if progress is not None:
+                    progress(len(rows), total, f"{label} {1e3 * h:g} ms")
+                rows.append(
+                    check_closed_loop_against_reference(h, inp, pm, stepper=stepper, label=label)
+                )
+    return rows
+
+
+def stepper_verdicts(rows: list[Convergence], tolerance: float = ETD_TOLERANCE) -> dict:
+    """Pass/fail per excitation and stepper from check rows labelled ``<what> <stepper>,
+    <excitation>`` (:func:`etd_checks`, :func:`closed_loop_checks`): ``{excitation:
+    {"<what> <stepper> <h in ms> ms": bool}}``, True when the largest change is <=
+    `tolerance` and no run diverged. Other code decides a default stepper from it: a
+    stepper at a step may be the default for a kind of input only where every row passes.
+
+    Examples
+    --------
+    >>> r = Convergence("closed loop etd, class A", 2e-3, 2.5e-4, {"arc_eq84": 1e-4})
+    >>> stepper_verdicts([r])
+    {'class A': {'closed loop etd 2 ms': True}}
+    """
+    out: dict = {}
+    for r in rows:
+        what, _, excitation = r.model.partition(", ")
+        ok = r.diverged is None and r.worst[1] <= tolerance
+        out.setdefault(excitation, {})[f"{what} {1e3 * r.timestep:g} ms"] = ok
+    return out
