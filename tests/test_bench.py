@@ -133,3 +133,28 @@ def test_passenger_rows_one_per_stepper_with_the_error_against_the_reference():
         assert r["reference_timestep_s"] == pytest.approx(r["timestep_s"] / 8)
     # every row is timed against the same bare RK4 twin (at the model's step)
     assert all(t.bare is twins[0].bare for t in twins)
+
+
+def test_closed_loop_and_scene_rows_one_per_stepper_with_the_error_against_the_reference():
+    """bench.json's issue-21 contract for the closed loop and the scene: one row per
+    stepper with stepper, timestep_s, rtf, run_over_bare and error_vs_reference_pct
+    (against RK4 at h / 8 on the same input), every row timed against one bare twin."""
+    cl = benchmark.closed_loop_stepper_twins(0.3)
+    sc = benchmark.scene_stepper_twins(0.3)
+    assert [(t.extra["stepper"], t.extra["timestep_s"]) for t in cl] == [
+        ("rk4", 5e-4),
+        ("rk4", 1e-3),
+        ("etd", 1e-3),
+        ("etd", 2e-3),
+    ]
+    assert [(t.extra["stepper"], t.extra["timestep_s"]) for t in sc] == [
+        ("rk4", 5e-4),
+        ("rk4", 1e-3),
+    ]
+    for twins in (cl, sc):
+        assert all(t.bare is twins[0].bare for t in twins)
+        for r in benchmark.measure_twins(twins, 1):
+            assert {"stepper", "timestep_s", "rtf", "run_over_bare"} <= set(r)
+            assert r["rtf"] == r["real_time_factor"] > 0
+            assert 0 <= r["error_vs_reference_pct"] <= 100 * timestep_check.ETD_TOLERANCE
+            assert r["reference_timestep_s"] == pytest.approx(r["timestep_s"] / 8)

@@ -29,6 +29,7 @@ import mujoco
 import numpy as np
 
 from ridecomfort_mj import control, passenger, road, scene, vehicle
+from ridecomfort_mj.control import closed_loop
 from ridecomfort_mj.control import native as control_native
 from ridecomfort_mj.passenger import native as etd_native
 from ridecomfort_mj.studies import timestep as timestep_check
@@ -56,6 +57,13 @@ STEPPER_KEYS = ("stepper", "rtf", "error_vs_reference_pct")
 #: Passenger rows, one per stepper: (stepper, step [s]; None = the model's RK4 step,
 #: "limit" = ``passenger_timestep(params, rule="limit")``, skipped where it is the model's).
 PASSENGER_STEPPERS = (("rk4", None), ("rk4", "limit"), ("etd", 1e-3), ("etd", 2e-3))
+#: Closed-loop rows (active seat, spec LQG, default passenger), one per stepper, as
+#: :data:`PASSENGER_STEPPERS`.
+CLOSED_LOOP_STEPPERS = PASSENGER_STEPPERS
+#: Scene rows (car + passenger, native tyres), one per stepper: RK4 at the scene's step
+#: (:func:`ridecomfort_mj.scene.scene_timestep`) and at the passenger's limit rule's step
+#: where different. No ETD row: the scene's ETD is not offered (docs/speed.md, section 6).
+SCENE_STEPPERS = (("rk4", None), ("rk4", "limit"))
 #: Keys added by interleaved rows.
 SPREAD_KEYS = (
     "repeats",
@@ -365,6 +373,120 @@ def closed_loop_twins(
     return out
 
 
+def closed_loop_stepper_twins(
+    duration: float, steppers=CLOSED_LOOP_STEPPERS, *, error: bool = True
+) -> list[Twin]:
+    """The closed loop (active seat, spec LQG, ideal actuators, default passenger, the
+    rough-ride input) per stepper of `steppers`, each against the same bare twin
+    (``mj_step``, RK4 at the model's step, same simulated time). RK4 rows use the default
+    discrete design at their step (differences of ``mj_step``), ETD rows
+    :func:`ridecomfort_mj.control.closed_loop.etd_design` at theirs.
+
+    With `error`, each row gets ``error_vs_reference_pct``: the largest change of ARC, the
+    disc r.m.s., a_w and the actuator force r.m.s. against the same loop with the plant
+    stepped by RK4 at h / 8
+    (:func:`ridecomfort_mj.studies.timestep.check_closed_loop_against_reference`),
+    computed once, outside the timing."""
+    t0 = time.perf_counter()
+    pm = passenger.load()
+    build = time.perf_counter() - t0
+    inp = rough_ride_input(RoughRide(duration=duration))
+    h0 = pm.model.opt.timestep
+    bare = bare_stepper(pm.model, pm.solved_equilibrium().qpos, round(duration / h0))
+    out = []
+    for stepper, h in steppers:
+        rule = None
+        if h == "limit":
+            rule, h = "limit", passenger.passenger_timestep(pm.params, rule="limit")
+            if h == h0:
+                continue
+        h = h0 if h is None else float(h)
+        pm_h = pm if h == h0 else closed_loop.at_timestep(pm, h)
+        lqg = closed_loop.etd_design(pm, h) if stepper == "etd" else control.design(pm_h)
+        plant = control.one_way_plant(pm_h, inp)
+        extra: dict = {"stepper": stepper, "timestep_s": h, "preset": "default"}
+        if rule is not None:
+            extra["step_rule"] = rule
+        if stepper != "rk4":
+            extra["integrator"] = "ETD1"
+            extra["etd_path"] = "native" if etd_native.library() is not None else "python"
+        if error:
+            c = timestep_check.check_closed_loop_against_reference(
+                h, inp, pm, stepper=stepper, lqg=lqg, t_start=min(1.0, duration / 5)
+            )
+            name, worst = c.worst
+            extra.update(
+                error_vs_reference_pct=None if c.diverged else 100.0 * worst,
+                error_figure=name,
+                reference_timestep_s=c.reference_timestep,
+            )
+
+        def run(plant=plant, lqg=lqg, stepper=stepper):
+            return control.run_closed_loop(plant, lqg, stepper=stepper)
+
+        label = f"closed loop (active seat), {stepper.upper()} {1e3 * h:g} ms"
+        out.append(Twin(pm.model, label, run, bare, plant.n_steps * h, build, extra))
+    return out
+
+
+def scene_stepper_twins(
+    duration: float,
+    steppers=SCENE_STEPPERS,
+    *,
+    speed: float = 25.0,
+    road_class: str = "B",
+    error: bool = True,
+) -> list[Twin]:
+    """The scene (car + seat + passenger, native tyres) per stepper of `steppers`, each
+    against the same bare twin (``mj_step`` at the scene's step). With `error`,
+    ``error_vs_reference_pct``: the largest change of the passenger's ARC, disc r.m.s.
+    and a_w against the scene by RK4 at h / 8 on the same road
+    (:func:`ridecomfort_mj.studies.timestep.check_scene_against_reference`), untimed."""
+    t0 = time.perf_counter()
+    pm = passenger.load()
+    h0 = scene.scene_timestep(pm)
+    sc0 = scene.build_scene(pm, visual=False, timestep=h0)
+    build = time.perf_counter() - t0
+    rd = _road(speed, duration, road_class, sc0.vparams)
+    nstep = round(duration / h0)
+    d = mujoco.MjData(sc0.model)
+
+    def bare():
+        vehicle.set_initial_state(sc0.model, d, sc0.vparams, speed=speed)
+        mujoco.mj_step(sc0.model, d, nstep)
+
+    out = []
+    for stepper, h in steppers:
+        rule = None
+        if h == "limit":
+            rule, h = "limit", passenger.passenger_timestep(pm.params, rule="limit")
+            if h == h0:
+                continue
+        h = h0 if h is None else float(h)
+        sc = sc0 if h == h0 else scene.build_scene(pm, visual=False, timestep=h)
+        extra: dict = {"stepper": stepper, "timestep_s": h, "tyre_path": "native"}
+        extra.update({"road": rd.name, "speed_m_s": speed})
+        if rule is not None:
+            extra["step_rule"] = rule
+        if error:
+            c = timestep_check.check_scene_against_reference(
+                h, rd, pm, speed=speed, duration=duration, t_start=min(1.0, duration / 5)
+            )
+            name, worst = c.worst
+            extra.update(
+                error_vs_reference_pct=None if c.diverged else 100.0 * worst,
+                error_figure=name,
+                reference_timestep_s=c.reference_timestep,
+            )
+
+        def run(sc=sc):
+            return scene.run_scene(sc, rd, speed=speed, duration=duration)
+
+        label = f"scene (car + passenger), {stepper.upper()} {1e3 * h:g} ms"
+        out.append(Twin(sc.model, label, run, bare, round(duration / h) * h, build, extra))
+    return out
+
+
 def closed_loop_native_vs_python(rows: list[dict]) -> dict:
     """Python-loop run time over native-loop run time, per preset with both rows [-]."""
     t: dict = {}
@@ -446,6 +568,8 @@ def benchmark(
             ),
         ),
         ("closed loop", lambda: closed_loop_twins(duration)),
+        ("closed loop per stepper", lambda: closed_loop_stepper_twins(duration)),
+        ("scene per stepper", lambda: scene_stepper_twins(duration)),
     )
     twins = []
     for i, (name, make) in enumerate(builders):

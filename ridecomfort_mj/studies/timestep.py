@@ -558,3 +558,38 @@ def stepper_verdicts(rows: list[Convergence], tolerance: float = ETD_TOLERANCE) 
         ok = r.diverged is None and r.worst[1] <= tolerance
         out.setdefault(excitation, {})[f"{what} {1e3 * r.timestep:g} ms"] = ok
     return out
+
+
+def check_scene_against_reference(
+    timestep: float,
+    rd,
+    pm: passenger.PassengerModel,
+    *,
+    speed: float = 25.0,
+    duration: float = 6.0,
+    label: str | None = None,
+    t_start: float = 1.0,
+) -> Convergence:
+    """The scene (car + seat + passenger, RK4, native tyres) at `timestep` h against the
+    scene at h / 8 on road `rd`, the reference sampled at the run's instants; changes are
+    :func:`_changes` of :func:`etd_figures` of the passenger's signals (ARC, 24 disc
+    r.m.s., seat-track and head a_w)."""
+    label = label or "scene (rk4)"
+    h_ref = timestep / ETD_REFERENCE_DIVISOR
+    runs = []
+    try:
+        for h in (timestep, h_ref):
+            sc = scene.build_scene(pm, visual=False, timestep=h)
+            r = scene.run_scene(sc, rd, speed=speed, duration=duration)
+            runs.append(r)
+    except DivergenceError as exc:
+        return Convergence(label, timestep, h_ref, {}, diverged=str(exc))
+    run, ref = runs
+    k = ETD_REFERENCE_DIVISOR
+    n = min(len(run.t), len(ref.t) // k)
+    fa = etd_figures(pm, run.t[:n], {s: v[:n] for s, v in run.passenger.items()}, t_start)
+    fb = etd_figures(pm, ref.t[::k][:n], {s: v[::k][:n] for s, v in ref.passenger.items()}, t_start)
+    ch = _changes(fa, fb)
+    if not all(np.isfinite(v) for v in ch.values()):
+        return Convergence(label, timestep, h_ref, {}, diverged="non-finite figures")
+    return Convergence(label, timestep, h_ref, ch)
