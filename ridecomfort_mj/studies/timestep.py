@@ -498,10 +498,10 @@ def check_closed_loop_against_reference(
     pm_h = closed_loop.at_timestep(pm, timestep)
     lqg = closed_loop.etd_design(pm, timestep) if lqg is None else lqg
     plant = control.one_way_plant(pm_h, inp)
-    ref = control.run_closed_loop(substep_plant(plant, ETD_REFERENCE_DIVISOR), lqg)
     try:
+        ref = control.run_closed_loop(substep_plant(plant, ETD_REFERENCE_DIVISOR), lqg)
         run = control.run_closed_loop(plant, lqg, stepper=stepper)
-    except DivergenceError as exc:
+    except DivergenceError as exc:  # either run: the reference may run away too (class E)
         return Convergence(label, timestep, h_ref, {}, diverged=str(exc))
     ch = _changes(closed_loop_figures(pm, run, t_start), closed_loop_figures(pm, ref, t_start))
     if not all(np.isfinite(v) for v in ch.values()):
