@@ -94,6 +94,25 @@ def test_bench_writes_its_documented_keys(tmp_path, capsys):
     assert {p for m, p in paths.items() if m.startswith("scene")} == expected
     assert any("closed-loop" in r["model"] for r in rows)
     assert {r["stepper"] for r in rows if r["model"].startswith("passenger")} == {"rk4", "etd"}
+    PASSENGER = "passenger (driven seat track)"
+    # issue 21: one row per stepper for the passenger, the closed loop and the scene, each
+    # with the error against RK4 at h / 8 (the scene has no ETD: docs/speed.md 6c)
+    steps = {
+        kind: {(r["stepper"], r["timestep_s"]) for r in rows if r["model"].startswith(kind)}
+        for kind in (PASSENGER, "closed loop (active seat)", "scene (car + passenger), RK4")
+    }
+    assert steps[PASSENGER] >= {("rk4", 5e-4), ("rk4", 1e-3), ("etd", 1e-3), ("etd", 2e-3)}
+    assert steps["closed loop (active seat)"] == {
+        ("rk4", 5e-4),
+        ("rk4", 1e-3),
+        ("etd", 1e-3),
+        ("etd", 2e-3),
+    }
+    assert steps["scene (car + passenger), RK4"] == {("rk4", 5e-4), ("rk4", 1e-3)}
+    for r in rows:
+        if r["model"].startswith((PASSENGER, "closed loop (", "scene (car + passenger), RK4")):
+            assert r["error_vs_reference_pct"] is not None, r["model"]
+            assert r["run_over_bare"] > 0 and r["rtf"] > 0
     for r in rows:
         assert set(benchmark.ROW_KEYS) | set(benchmark.STEPPER_KEYS) <= set(r), r["model"]
         assert r["real_time_factor"] > 0 and r["bare_real_time_factor"] > 0
