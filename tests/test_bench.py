@@ -94,6 +94,25 @@ def test_bench_writes_its_documented_keys(tmp_path, capsys):
     assert {p for m, p in paths.items() if m.startswith("scene")} == expected
     assert any("closed-loop" in r["model"] for r in rows)
     assert {r["stepper"] for r in rows if r["model"].startswith("passenger")} == {"rk4", "etd"}
+    PASSENGER = "passenger (driven seat track)"
+    # issue 21: one row per stepper for the passenger, the closed loop and the scene, each
+    # with the error against RK4 at h / 8 (the scene has no ETD: docs/speed.md 6c)
+    steps = {
+        kind: {(r["stepper"], r["timestep_s"]) for r in rows if r["model"].startswith(kind)}
+        for kind in (PASSENGER, "closed loop (active seat)", "scene (car + passenger), RK4")
+    }
+    assert steps[PASSENGER] >= {("rk4", 5e-4), ("rk4", 1e-3), ("etd", 1e-3), ("etd", 2e-3)}
+    assert steps["closed loop (active seat)"] == {
+        ("rk4", 5e-4),
+        ("rk4", 1e-3),
+        ("etd", 1e-3),
+        ("etd", 2e-3),
+    }
+    assert steps["scene (car + passenger), RK4"] == {("rk4", 5e-4), ("rk4", 1e-3)}
+    for r in rows:
+        if r["model"].startswith((PASSENGER, "closed loop (", "scene (car + passenger), RK4")):
+            assert r["error_vs_reference_pct"] is not None, r["model"]
+            assert r["run_over_bare"] > 0 and r["rtf"] > 0
     for r in rows:
         assert set(benchmark.ROW_KEYS) | set(benchmark.STEPPER_KEYS) <= set(r), r["model"]
         assert r["real_time_factor"] > 0 and r["bare_real_time_factor"] > 0
@@ -133,3 +152,28 @@ def test_passenger_rows_one_per_stepper_with_the_error_against_the_reference():
         assert r["reference_timestep_s"] == pytest.approx(r["timestep_s"] / 8)
     # every row is timed against the same bare RK4 twin (at the model's step)
     assert all(t.bare is twins[0].bare for t in twins)
+
+
+def test_closed_loop_and_scene_rows_one_per_stepper_with_the_error_against_the_reference():
+    """bench.json's issue-21 contract for the closed loop and the scene: one row per
+    stepper with stepper, timestep_s, rtf, run_over_bare and error_vs_reference_pct
+    (against RK4 at h / 8 on the same input), every row timed against one bare twin."""
+    cl = benchmark.closed_loop_stepper_twins(0.3)
+    sc = benchmark.scene_stepper_twins(0.3)
+    assert [(t.extra["stepper"], t.extra["timestep_s"]) for t in cl] == [
+        ("rk4", 5e-4),
+        ("rk4", 1e-3),
+        ("etd", 1e-3),
+        ("etd", 2e-3),
+    ]
+    assert [(t.extra["stepper"], t.extra["timestep_s"]) for t in sc] == [
+        ("rk4", 5e-4),
+        ("rk4", 1e-3),
+    ]
+    for twins in (cl, sc):
+        assert all(t.bare is twins[0].bare for t in twins)
+        for r in benchmark.measure_twins(twins, 1):
+            assert {"stepper", "timestep_s", "rtf", "run_over_bare"} <= set(r)
+            assert r["rtf"] == r["real_time_factor"] > 0
+            assert 0 <= r["error_vs_reference_pct"] <= 100 * timestep_check.ETD_TOLERANCE
+            assert r["reference_timestep_s"] == pytest.approx(r["timestep_s"] / 8)
