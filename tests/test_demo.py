@@ -159,7 +159,7 @@ def test_demo_result_reads_and_writes_its_file_byte_for_byte(demo_dir):
     assert (r.passive.arc, r.active.arc) == (r.arc_passive, r.arc_active)
     u = r.field_units()
     assert (u["arc_passive"], u["arc_reduction_pct"], u["peak_force_n"]) == ("s", "%", "N")
-    assert r.passive.units()["bs6841_vdv"] == "m/s^1.75"
+    assert r.passive.field_units()["bs6841_vdv"] == "m/s^1.75"
     with pytest.raises(ParameterError, match="no runs"):
         r.plot(demo_dir)
     assert r.summary().splitlines()[0].startswith("Trade-off")
