@@ -43,26 +43,53 @@ STEP_GRID = 2.5e-4
 
 
 def scene_timestep(
-    pm: psg.PassengerModel, vparams: vehicle.VehicleParameters | None = None
+    pm: psg.PassengerModel,
+    vparams: vehicle.VehicleParameters | None = None,
+    *,
+    rule: str | None = None,
 ) -> float:
     """The scene's largest stable RK4 step [s]: the largest multiple of :data:`STEP_GRID` with
 
-    * the passenger's 2x margin on the RK4 stability limit, as ``passenger.load`` keeps
-      for the passenger alone: ``|lambda_max| h <= 2.78 / 2`` (fastest eigenvalue of the
-      linearized passenger at its equilibrium);
+    * the passenger within its step rule (``rule``, default ``pm.params.step_rule``; the
+      rule :func:`passenger.passenger_timestep` applies to the passenger alone), here with
+      the eigenvalue at the passenger's equilibrium: ``"limit"`` (default) RK4's hard limit
+      with every one-sided element engaged, ``|lambda_all| h <= 2.78``; ``"margin"`` a 2x
+      margin, ``|lambda| h <= 2.78 / 2``;
     * the tyre slip loop inside the RK4 limit: ``rate h < 2.78``
       (:func:`vehicle.slip_loop_rate`, 1656 1/s with Table 13).
 
-    The timestep convergence check (docs/speed.md, tests/test_timestep.py) confirms the
-    ride figures at this step change by < 0.3 % against h/4: modified stiffness set
-    1.25 ms, initial set 0.5 ms. Not the default of :func:`build_scene` (see there).
+    The timestep convergence check (docs/speed.md, "Step rule (default)") confirms the
+    ride figures at this step change by < 0.3 % against h/4. Rule "limit": initial set
+    1 ms, modified set 1.5 ms; rule "margin": initial 0.5 ms, modified 1.25 ms. Not the
+    default of :func:`build_scene` (see there).
+
+    Parameters
+    ----------
+    pm : PassengerModel
+        The passenger at equilibrium.
+    vparams : VehicleParameters, optional
+        The car (default Table 13).
+    rule : {"limit", "margin"}, optional
+        Default ``pm.params.step_rule``.
+
+    Returns
+    -------
+    float
+        [s] a multiple of :data:`STEP_GRID`.
     """
+    rule = pm.params.step_rule if rule is None else rule
+    if rule not in psg.STEP_RULES:
+        raise ParameterError(f"rule must be one of {', '.join(psg.STEP_RULES)}, got {rule!r}")
     vp = vparams or vehicle.VehicleParameters()
-    lam = psg.fastest_eigenvalue(pm.model, pm.solved_equilibrium().qpos)
+    qpos = pm.solved_equilibrium().qpos
+    limit = psg.RK4_STABILITY_LIMIT
+    if rule == "limit":
+        lam, bound = psg.all_engaged_fastest_eigenvalue(pm.model, qpos), limit
+    else:
+        lam, bound = psg.fastest_eigenvalue(pm.model, qpos), limit / 2
     spin = vp.wheel_inertia
     rate = vehicle.slip_loop_rate(vp.tyres(), np.full(4, spin))
-    limit = psg.RK4_STABILITY_LIMIT
-    h_max = min(limit / 2 / lam, limit / rate * (1 - 1e-9))
+    h_max = min(bound / lam, limit / rate * (1 - 1e-9))
     k = int(np.floor(h_max / STEP_GRID + 1e-9))
     if k < 1:
         raise ParameterError(

@@ -211,6 +211,35 @@ def test_actuator_power_is_force_times_relative_velocity():
     np.testing.assert_allclose(run.power[1], hand, rtol=2e-3)
 
 
+# -- the step rule (issue 21) ----------------------------------------------------------------
+
+
+@pytest.mark.parametrize("rule, h", [("limit", 1e-3), ("margin", 5e-4)])
+def test_controllers_are_discretised_at_the_step_rules_step(rule, h):
+    """The discrete LQR / Kalman design, the one-way loop and the scene loop all run at
+    the passenger's step (the rule's: 1 ms "limit", 0.5 ms "margin"), and the design's
+    transition is over that step: its slow eigenvalues are exp(λ h) of the continuous
+    model's (RK4's error there is O((|λ| h)^5)); a compensator at another step is refused."""
+    from ridecomfort_mj import scene
+
+    pm = psg.load(step_rule=rule)
+    assert pm.model.opt.timestep == psg.passenger_timestep(pm.params) == h
+    lqg = ctl.design(pm, "discrete")
+    assert lqg.dt == h and lqg.lqr.dt == h and lqg.kalman.dt == h
+    lam_c = np.linalg.eigvals(ctl.passenger_subsystem(pm, "continuous").A)
+    lam_d = np.linalg.eigvals(lqg.subsystem.A)
+    slow = sorted(lam_c[np.abs(lam_c) > 1e-6], key=abs)[:6]  # |λ| h <= ~0.1
+    for lam in slow:
+        assert np.min(np.abs(lam_d - np.exp(lam * h))) < 1e-4 * abs(lam * h), lam
+    run = ctl.run_closed_loop(ctl.one_way_plant(pm, psg.SeatTrackInput.zeros(0.05)), lqg)
+    assert len(run.t) == round(0.05 / h) and np.allclose(np.diff(run.t), h)
+    sc = scene.build_scene(pm, visual=False)
+    assert sc.model.opt.timestep == h
+    assert ctl.SceneLoop(sc.model, lqg).comp.h == h
+    with pytest.raises(ctl.ControlDesignError, match="cannot run at h"):
+        ctl.compensator(lqg, 2 * h)
+
+
 # -- actuator dynamics -----------------------------------------------------------------------
 
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import copy
+import dataclasses
 import re
 
 import mujoco
@@ -11,7 +12,7 @@ import pytest
 
 from ridecomfort_mj import passenger
 from ridecomfort_mj.passenger.geometry import PassengerGeometry
-from ridecomfort_mj.passenger.mjcf import MJCF_DIR
+from ridecomfort_mj.passenger.mjcf import MJCF_DIR, PASSENGER_XML
 from ridecomfort_mj.passenger.parameters import DEG, DISCS, MUSCLES, PassengerParameters
 from ridecomfort_mj.studies.transmissibility import RoughRide, rough_ride_input
 
@@ -162,11 +163,22 @@ def test_an_unstable_equilibrium_is_refused():
     assert 0.5 < lo < hi <= 1.0
 
 
-def test_one_rule_chooses_the_timestep_whatever_the_route():
-    for name, dt in (("initial_settle", 5e-4), ("modified_least_energy_20N", 1e-3)):
-        a = passenger.load(name).model.opt.timestep
-        b = passenger.load(name, equilibrium=False).model.opt.timestep
-        assert a == b == passenger.passenger_timestep(passenger.passenger_preset(name)) == dt
+@pytest.mark.parametrize("rule", passenger.STEP_RULES)
+def test_one_rule_chooses_the_timestep_whatever_the_route(rule):
+    """load, load without equilibrium, the generated MJCF's option and the rule agree, for
+    the default "limit" and the "margin" rule one flag away."""
+    steps = {("initial_settle", "limit"): 1e-3, ("initial_settle", "margin"): 5e-4}
+    for name in ("initial_settle", "modified_least_energy_20N"):
+        p = dataclasses.replace(passenger.passenger_preset(name), step_rule=rule)
+        a = passenger.load(name, step_rule=rule).model.opt.timestep
+        b = passenger.load(p, equilibrium=False).model.opt.timestep
+        dt = steps.get((name, rule), 1e-3)  # modified set: 1 ms under both rules
+        assert a == b == passenger.passenger_timestep(p) == dt
+
+
+def test_the_generated_mjcf_carries_the_default_rules_step():
+    m = mujoco.MjModel.from_xml_path(str(PASSENGER_XML))
+    assert m.opt.timestep == passenger.passenger_timestep(passenger.passenger_preset())
 
 
 def test_a_model_loaded_without_equilibrium_says_so_where_one_is_needed():

@@ -3,6 +3,8 @@ ride figures by < 0.3 % against a step four times smaller."""
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -39,36 +41,69 @@ def test_car_default_step_converges_in_its_displacements_and_velocities():
 
 
 @pytest.mark.parametrize(
-    "preset, which, h_expected",
+    "preset, which, rule",
     [
-        ("modified_least_energy_20N", "default", 1e-3),
-        ("modified_least_energy_20N", "scene_timestep", 1.25e-3),
-        ("initial_settle", "default", 5e-4),
+        ("modified_least_energy_20N", "default", "limit"),
+        ("modified_least_energy_20N", "scene_timestep", "limit"),
+        ("modified_least_energy_20N", "scene_timestep", "margin"),
+        ("initial_settle", "default", "limit"),
+        ("initial_settle", "default", "margin"),
     ],
 )
-def test_scene_steps_converge(preset, which, h_expected):
-    """The default step (the passenger's: 1 ms for the modified set, 0.5 ms for the initial
-    set, here its open-pad preset initial_settle) and the step rule's (1.25 ms, modified set): every figure
-    (24 disc r.m.s., head acceleration r.m.s., seat-to-head transmissibility) within 0.3 %
-    of h/4."""
-    pm = passenger.load(passenger.passenger_preset(preset))
-    h = (
-        scene.build_scene(pm, visual=False).model.opt.timestep
-        if which == "default"
-        else scene.scene_timestep(pm)
-    )
-    assert h == h_expected
-    r = ts.check_scene(h, duration=3.0, pm=pm)
+def test_scene_steps_converge(preset, which, rule):
+    """The scene's default step is the passenger's (:func:`passenger.passenger_timestep`,
+    by the preset's step rule: 1 ms for both sets with "limit", 0.5 ms for the initial set
+    with "margin"); :func:`scene.scene_timestep` is 1.5 ms ("limit") or 1.25 ms ("margin")
+    for the modified set. At each: every figure (24 disc r.m.s., head acceleration r.m.s.,
+    seat-to-head transmissibility) within 0.3 % of h/4."""
+    pm = passenger.load(passenger.passenger_preset(preset), step_rule=rule)
+    if which == "default":
+        h = scene.build_scene(pm, visual=False).model.opt.timestep
+        assert h == passenger.passenger_timestep(pm.params) == pm.model.opt.timestep
+    else:
+        h = scene.scene_timestep(pm)
+        assert h == {"limit": 1.5e-3, "margin": 1.25e-3}[rule]
+    # 1.5 ms needs the check's full 6 s (docs/speed.md: on 3 s the transmissibility is one
+    # 2 s Welch segment and moves 0.13-0.41 % with the seed; on 6 s 0.04-0.15 %)
+    duration = 6.0 if h == 1.5e-3 else 3.0
+    r = ts.check_scene(h, duration=duration, pm=pm)
     assert r.passes, r.worst
     assert _disc(r.changes) < ts.TOLERANCE
 
 
-def test_scene_step_rule_keeps_the_passenger_and_tyre_margins():
-    pm = passenger.load(passenger.PassengerParameters(stiffness_set="initial"))
-    lam = passenger.fastest_eigenvalue(pm.model, pm.equilibrium.qpos)  # ~2600 1/s
+@pytest.mark.parametrize("rule", passenger.STEP_RULES)
+def test_scene_step_rule_keeps_the_passenger_and_tyre_limits(rule):
+    """scene_timestep is the largest grid step within the passenger's rule (limit: RK4's
+    hard limit with every one-sided element engaged; margin: half of it with the
+    eigenvalue as loaded), at the settled equilibrium, and within the tyre slip loop's."""
+    pm = passenger.load(passenger.PassengerParameters(stiffness_set="initial"), step_rule=rule)
+    q = pm.equilibrium.qpos
+    if rule == "limit":  # ~2590 1/s
+        lam, bound = passenger.all_engaged_fastest_eigenvalue(pm.model, q), 1.0
+    else:  # ~2300 1/s
+        lam, bound = passenger.fastest_eigenvalue(pm.model, q), 0.5
+    bound *= passenger.RK4_STABILITY_LIMIT
     h = scene.scene_timestep(pm)
-    assert h == 5e-4 and lam * h <= passenger.RK4_STABILITY_LIMIT / 2
-    assert lam * (h + scene.STEP_GRID) > passenger.RK4_STABILITY_LIMIT / 2  # the largest
+    assert h == {"limit": 1e-3, "margin": 5e-4}[rule] and lam * h <= bound
+    assert lam * (h + scene.STEP_GRID) > bound  # the largest
+    vp = vehicle.VehicleParameters()
+    rate = vehicle.slip_loop_rate(vp.tyres(), np.full(4, vp.wheel_inertia))
+    assert rate * h < passenger.RK4_STABILITY_LIMIT
+    with pytest.raises(ValueError, match="rule must be one of limit, margin"):
+        scene.scene_timestep(pm, rule="half")
+
+
+def test_closed_loop_figures_change_to_first_order_in_the_controller_step():
+    """The closed loop (designed and sampled at each step): the passive-converged plant
+    leaves the sampled controller's first-order dependence on h (docs/speed.md, "Step rule
+    (default)"): halving h halves every change; the active ARC is within 0.3 % at the
+    default 1 ms."""
+    h = passenger.passenger_timestep(passenger.passenger_preset())
+    a = ts.check_closed_loop(h, duration=3.0)
+    b = ts.check_closed_loop(h / 2, duration=3.0)
+    assert a.changes["arc"] < ts.TOLERANCE
+    for k in ("arc", "arc_reduction_pct", "force_F_cH_rms", "force_F_cL_rms"):
+        assert 1.6 < a.changes[k] / b.changes[k] < 2.5, (k, a.changes[k], b.changes[k])
 
 
 def test_scene_timestep_is_checked():
@@ -215,20 +250,28 @@ def test_native_etd_is_bit_identical_to_the_numpy_loop(stepper):
 
 
 def test_limit_step_rule_is_the_hard_rk4_limit_with_every_one_sided_element_engaged():
-    """Option "limit" (issue 21; not the default): initial set 1 ms, |λ_all|·1 ms within
-    2.785 and 2 ms beyond it; the default "margin" rule keeps 0.5 ms."""
+    """The default rule "limit" (issue 21): initial set 1 ms, |λ_all|·1 ms within 2.785 and
+    2 ms beyond it; the rule before it, "margin", one flag away: 0.5 ms, |λ|·0.5 ms within
+    half the limit and 1 ms beyond it."""
     from ridecomfort_mj.passenger import loader
     from ridecomfort_mj.passenger.mjcf import build_passenger_spec
 
     p = passenger.PassengerParameters(stiffness_set="initial")
+    assert p.step_rule == "limit"
     m = build_passenger_spec(p, preload=passenger.settle_preload(p)).compile()
     lam_all = loader.all_engaged_fastest_eigenvalue(m, m.qpos0)
-    assert lam_all > passenger.fastest_eigenvalue(m, m.qpos0)  # engaging adds stiffness
-    h = passenger.passenger_timestep(p, rule="limit")
+    lam = passenger.fastest_eigenvalue(m, m.qpos0)
+    assert lam_all > lam  # engaging adds stiffness
+    h = passenger.passenger_timestep(p)
     assert h == 1e-3 and lam_all * h <= passenger.RK4_STABILITY_LIMIT < lam_all * 2 * h
-    assert passenger.passenger_timestep(p) == 5e-4
-    with pytest.raises(ValueError, match="rule must be one of margin, limit"):
+    margin = dataclasses.replace(p, step_rule="margin")
+    hm = passenger.passenger_timestep(margin)
+    assert hm == passenger.passenger_timestep(p, rule="margin") == 5e-4
+    assert lam * hm <= passenger.RK4_STABILITY_LIMIT / 2 < lam * 2 * hm
+    with pytest.raises(ValueError, match="rule must be one of limit, margin"):
         passenger.passenger_timestep(p, rule="half")
+    with pytest.raises(ValueError, match="step_rule='half': allowed are 'limit', 'margin'"):
+        passenger.PassengerParameters(step_rule="half")
 
 
 def test_an_etd_run_records_its_stepper(tmp_path):

@@ -8,7 +8,7 @@
 <mujoco model="passenger">
   <compiler angle="radian" inertiafromgeom="false"/>
 
-  <option timestep="0.0005" integrator="RK4">
+  <option timestep="0.001" integrator="RK4">
     <flag contact="disable"/>
   </option>
 

@@ -25,6 +25,7 @@ from ridecomfort_mj.passenger.parameters import (
     LEGACY_PRESET,
     LUMBAR_ACTUATIONS,
     PASSENGER_PRESETS,
+    STEP_RULES,
     PassengerParameters,
     passenger_preset,
     preset_name,
@@ -32,9 +33,9 @@ from ridecomfort_mj.passenger.parameters import (
 
 
 def add_passenger_argument(parser) -> None:
-    """Add ``--passenger PRESET|FILE`` (default the default preset) and the seat
-    adjustments ``--lumbar-preload N`` and ``--lumbar-actuation contact|literal``, read by
-    :func:`passenger_parameters_from_args`.
+    """Add ``--passenger PRESET|FILE`` (default the default preset), the seat
+    adjustments ``--lumbar-preload N`` and ``--lumbar-actuation contact|literal`` and the
+    step rule ``--step-rule limit|margin``, read by :func:`passenger_parameters_from_args`.
 
     An unknown name is a :class:`~ridecomfort_mj.errors.ParameterError` listing the valid
     ones (exit 2), raised by :func:`passenger_parameters_from_args`."""
@@ -64,6 +65,16 @@ def add_passenger_argument(parser) -> None:
         help="F_cL through the lumbar pad (contact: nothing while the pad stands open) or on "
         "L3 along the backrest normal whatever the gap (literal: every output then states "
         "the share of time it pulls through air); default: the passenger's",
+    )
+    parser.add_argument(
+        "--step-rule",
+        dest="step_rule",
+        choices=STEP_RULES,
+        default=None,
+        help="the RK4 step of the passenger, the scene and the controllers: limit = RK4's "
+        "hard stability limit with every one-sided element engaged (1 ms for the initial "
+        "stiffness set), margin = a 2x margin on it (0.5 ms; the rule before issue 21); "
+        "default: the passenger's (limit; docs/speed.md, 'Step rule (default)')",
     )
 
 
@@ -112,6 +123,9 @@ def passenger_parameters_from_args(args) -> PassengerParameters:
         seat["lumbar_actuation"] = actuation
     if seat:
         params = dataclasses.replace(params, seat=dataclasses.replace(params.seat, **seat))
+    rule = getattr(args, "step_rule", None)
+    if rule is not None:
+        params = dataclasses.replace(params, step_rule=rule)
     return params
 
 
@@ -194,7 +208,8 @@ def effort_budget_from_args(args, *, duration: float, speed: float):
 
 def passenger_spec_from_args(args) -> str | PassengerParameters:
     """The preset name of the passenger the options select, or its parameters when it is
-    no preset (a file, ``--seat-params``, ``--lumbar-preload``, ``--lumbar-actuation``)."""
+    no preset (a file, ``--seat-params``, ``--lumbar-preload``, ``--lumbar-actuation``,
+    ``--step-rule margin``)."""
     params = passenger_parameters_from_args(args)
     name = preset_name(params)
     return params if name is None else name

@@ -53,6 +53,8 @@ from ridecomfort_mj.passenger.equilibrium import (
 )
 from ridecomfort_mj.passenger.loader import (
     HEADER,
+    STEP_RULES,
+    all_engaged_fastest_eigenvalue,
     load,
     passenger_timestep,
     passenger_xml,
@@ -100,6 +102,7 @@ __all__ = [
     "SEAT_TRACK_COLUMNS",
     "SEAT_TRACK_JOINTS",
     "SETTLE_LOAD_STEPS",
+    "STEP_RULES",
     "SUPPORT_STEP",
     "UNILATERAL",
     "DiscKinematics",
@@ -107,6 +110,7 @@ __all__ = [
     "Equilibrium",
     "PassengerModel",
     "SeatTrackInput",
+    "all_engaged_fastest_eigenvalue",
     "backrest_record",
     "contact_summary",
     "control_sequence",

@@ -442,6 +442,8 @@ def passenger_parameters(run: SavedRun):
         # saved before issue 11: every run then used the least-energy preload, pads per Table 9
         d.setdefault("equilibrium", "least_energy")
         d.setdefault("backrest_fit", "table9")
+    # saved before issue 21: every run then used the 2x-margin step rule
+    d.setdefault("step_rule", "margin")
     if isinstance(d.get("seat"), Mapping):
         # saved before issue 19: the supports stood where Table 9 puts them, pads push-only
         d["seat"] = {**_SEAT_BEFORE_ISSUE_19, **d["seat"]}

@@ -28,34 +28,59 @@ from ridecomfort_mj.passenger.parameters import (
     PassengerParameters,
     passenger_preset,
 )
+from ridecomfort_mj.passenger.parameters import STEP_RULES as PARAMETER_STEP_RULES
 
-#: Step rules of :func:`passenger_timestep`: "margin" (the default) and "limit" (issue 21).
-STEP_RULES = ("margin", "limit")
+#: Step rules of :func:`passenger_timestep` (``PassengerParameters.step_rule``): "limit"
+#: (the default, issue 21) and "margin" (the rule before it, one flag away).
+STEP_RULES = PARAMETER_STEP_RULES
 
 
-def passenger_timestep(params: PassengerParameters, rule: str = "margin") -> float:
+def passenger_timestep(params: PassengerParameters, rule: str | None = None) -> float:
     """The passenger's simulation step [s] for `params`: the one rule every route uses.
 
-    ``rule="limit"`` (an option, not the default; issue 21): the largest step of the grid
-    1 ms / 2^k within RK4's hard limit |λ_all|·dt <= 2.785, with |λ_all| the fastest
-    eigenvalue with *every* one-sided element (muscles, cushion, pads) engaged, i.e.
-    without their clamp, at the same stress-free Table 12 pose; no margin. Its accuracy is
-    the convergence check of ``studies/timestep.py`` (h against h/4 within 0.3 %), which
-    docs/speed.md reports at that step. Initial set: 1 ms.
+    A function of the parameters only, so ``load(P)``, ``load(P, equilibrium=False)``
+    (then :func:`solve_equilibrium`), the generated MJCF, the scene (its default step is
+    the passenger model's) and the closed loop (its controllers are discretised at the
+    model's step) get the same step.
 
-    ``rule="margin"`` (default):
+    Parameters
+    ----------
+    params : PassengerParameters
+        The passenger; ``params.step_rule`` chooses the rule.
+    rule : {"limit", "margin"}, optional
+        Overrides ``params.step_rule`` (default: that field).
 
-    1 ms (the convergence check in docs/passenger.md, "Timestep"), halved while classical
-    RK4 would have less than a 2x margin on its stability limit, |λ|·dt <= 2.78 / 2, with
-    |λ| the fastest eigenvalue of the linearized stress-free model at the Table 12 pose
-    (it is within 6 % of the settled one: 2421 vs 2295 1/s for the initial set). A
-    function of the parameters only, so ``load(P)``, ``load(P, equilibrium=False)`` (then
-    :func:`solve_equilibrium`), the generated MJCF and the scene get the same step.
-    Modified set: 1 ms (|λ| = 1081 1/s); initial set: 0.5 ms (|λ| = 2421 1/s).
+    Returns
+    -------
+    float
+        [s] a step of the grid 1 ms / 2^k.
+
+    Notes
+    -----
+    ``rule="limit"`` (default, issue 21): the largest step of the grid within RK4's hard
+    limit |λ_all|·dt <= 2.785, with |λ_all| the fastest eigenvalue with *every* one-sided
+    element (muscles, cushion, pads) engaged, i.e. without their clamp, at the stress-free
+    Table 12 pose; no margin. Its accuracy is the convergence check of
+    ``studies/timestep.py`` (h against h/4 within 0.3 %), measured in docs/speed.md,
+    "Step rule (default)". Initial set: 1 ms (|λ_all| = 2599 1/s); modified set: 1 ms.
+
+    ``rule="margin"`` (the rule before issue 21): 1 ms halved while classical RK4 would
+    have less than a 2x margin on its stability limit, |λ|·dt <= 2.785 / 2, with |λ| the
+    fastest eigenvalue of the linearized stress-free model at the Table 12 pose (within
+    6 % of the settled one: 2421 vs 2295 1/s for the initial set). Initial set: 0.5 ms;
+    modified set: 1 ms (|λ| = 1081 1/s).
+
+    Examples
+    --------
+    >>> from ridecomfort_mj.passenger import PassengerParameters
+    >>> p = PassengerParameters(stiffness_set="modified", equilibrium="least_energy")
+    >>> passenger_timestep(p), passenger_timestep(p, rule="margin")
+    (0.001, 0.001)
     """
+    rule = params.step_rule if rule is None else rule
     if rule not in STEP_RULES:
         raise ParameterError(f"rule must be one of {', '.join(STEP_RULES)}, got {rule!r}")
-    return _timestep_cached(params, rule)
+    return _timestep_cached(dataclasses.replace(params, step_rule=rule))
 
 
 def all_engaged_fastest_eigenvalue(model, qpos) -> float:
@@ -67,9 +92,9 @@ def all_engaged_fastest_eigenvalue(model, qpos) -> float:
 
 
 @functools.lru_cache(maxsize=32)
-def _timestep_cached(params: PassengerParameters, rule: str = "margin") -> float:
+def _timestep_cached(params: PassengerParameters) -> float:
     model = build_passenger_spec(params, preload=settle_preload(params)).compile()
-    if rule == "limit":
+    if params.step_rule == "limit":
         lam, bound = all_engaged_fastest_eigenvalue(model, model.qpos0), RK4_STABILITY_LIMIT
     else:
         lam, bound = fastest_eigenvalue(model, model.qpos0), RK4_STABILITY_LIMIT / 2
@@ -118,6 +143,7 @@ def load(
     *,
     timestep: float | None = None,
     equilibrium: bool = True,
+    step_rule: str | None = None,
 ) -> PassengerModel:
     """Build, compile and bring the passenger model to its static equilibrium.
 
@@ -133,6 +159,9 @@ def load(
     timestep : float, optional
         [s] override of :func:`passenger_timestep`. A step beyond the RK4 stability limit
         is rejected.
+    step_rule : {"limit", "margin"}, optional
+        Replaces ``params.step_rule`` (the rule of :func:`passenger_timestep`; the model's
+        ``params`` then carry it, so the scene and the controllers follow).
     equilibrium : bool
         Solve the equilibrium and set the drive feed-forward. If False, the model is built
         with the preset's starting preload (stress-free for "settle") at the Table 12 pose.
@@ -145,6 +174,12 @@ def load(
     """
     if params is None or isinstance(params, str):
         params = passenger_preset(params)
+    if step_rule is not None:
+        if step_rule not in STEP_RULES:
+            raise ParameterError(
+                f"step_rule must be one of {', '.join(STEP_RULES)}, got {step_rule!r}"
+            )
+        params = dataclasses.replace(params, step_rule=step_rule)
     dt = passenger_timestep(params) if timestep is None else float(timestep)
     if params.equilibrium == "settle":
         pre = settle_preload(params)

@@ -56,6 +56,11 @@ EquilibriumMethod = Literal["least_energy", "settle"]
 EQUILIBRIUM_METHODS: tuple[str, ...] = ("least_energy", "settle")
 BackrestFit = Literal["table9", "touch_settled"]
 BACKREST_FITS: tuple[str, ...] = ("table9", "touch_settled")
+StepRule = Literal["limit", "margin"]
+STEP_RULES: tuple[str, ...] = ("limit", "margin")
+"""Rules of the simulation step (:func:`ridecomfort_mj.passenger.passenger_timestep`):
+``"limit"`` (default, issue 21) RK4's hard stability limit with every one-sided element
+engaged, ``"margin"`` (the rule before issue 21) a 2x margin on it (docs/speed.md)."""
 BACKREST_CONTACTS: tuple[str, ...] = ("push_only", "two_sided")
 """How a backrest pad acts: ``push_only`` (F = max(0, k q + b q'), the spec's q_R >= 0) or
 ``two_sided`` (F = k q + b q', the small-amplitude limit about a touching equilibrium)."""
@@ -420,6 +425,12 @@ class PassengerParameters:
         (the seat-adjustment reading of Section 5.1: the seat touches the body at hip,
         lumbar and thorax); the equilibrium does not change, but the pad and its actuator
         act on the body instead of across an air gap (docs/passenger.md, "Backrest fit").
+    step_rule : {"limit", "margin"}
+        How :func:`~ridecomfort_mj.passenger.passenger_timestep` picks the RK4 step (one
+        source for the passenger, its MJCF, the scene and the closed loop's controllers).
+        ``"limit"`` (default): the hard stability limit with every one-sided element
+        engaged plus the convergence check (1 ms for the initial set); ``"margin"``: a 2x
+        margin on the limit (0.5 ms for the initial set; the rule before issue 21).
     seat : Seat
         Cushion, backrest and backrest angle β.
     gravity : float
@@ -451,6 +462,13 @@ class PassengerParameters:
         "backrest pads where Table 9 puts them, or the lumbar pad moved to touch the settled back",
         choices=("table9", "touch_settled"),
     )
+    step_rule: StepRule = _p(
+        "limit",
+        "-",
+        "issue 21 (docs/speed.md, 'Step rule (default)'): the RK4 step at its hard limit "
+        "with every one-sided element engaged, or with a 2x margin (the rule before)",
+        choices=STEP_RULES,
+    )
     seat: Seat = field(default_factory=Seat)
     gravity: float = _p(GRAVITY, "m/s^2", "assumed: standard gravity", low=0.0)
 
@@ -472,6 +490,11 @@ class PassengerParameters:
             raise ParameterError(
                 f"backrest_fit={self.backrest_fit!r}: allowed are "
                 + ", ".join(repr(m) for m in BACKREST_FITS)
+            )
+        if self.step_rule not in STEP_RULES:
+            raise ParameterError(
+                f"step_rule={self.step_rule!r}: allowed are "
+                + ", ".join(repr(m) for m in STEP_RULES)
             )
         if self.backrest_fit == "touch_settled" and self.equilibrium != "settle":
             raise ParameterError(

@@ -33,7 +33,7 @@ from typing import Any
 import numpy as np
 from scipy import signal
 
-from ridecomfort_mj import passenger, road, scene, vehicle
+from ridecomfort_mj import control, passenger, road, scene, vehicle
 from ridecomfort_mj.errors import DivergenceError, ParameterError
 from ridecomfort_mj.metrics import arc, iso2631, weighting
 from ridecomfort_mj.studies.transmissibility import RoughRide, rough_ride_input
@@ -221,6 +221,36 @@ def check_passenger(
         dr = passenger.drive(pm, inp)
         figs.append(passenger_figures(dr.t, dr.signals, t_start))
     return Convergence("passenger alone (RK4)", timestep, timestep / 4, _changes(figs[0], figs[1]))
+
+
+def check_closed_loop(
+    timestep: float, *, duration: float = 6.0, t_start: float = 1.0, params=None
+) -> Convergence:
+    """The closed loop (passenger alone, the rough-ride seat input, the default discrete
+    LQG design) at `timestep` and `timestep` / 4, each with its controller designed and
+    sampled at its own step, as every closed loop of the package is.
+
+    What changes with the step is therefore the digital controller's sample rate as well
+    as the integration (docs/speed.md, "Step rule (default)"). Figures: those of
+    :func:`passenger_figures` for the active seat, its ARC (Eq. 84), the ARC reduction
+    against the passive seat (%, what the control study reports) and the r.m.s. of the
+    three applied seat forces' dynamic parts.
+    """
+    inp = rough_ride_input(RoughRide(duration=duration))
+    figs = []
+    for h in (timestep, timestep / 4):
+        pm = passenger.load(params, timestep=h)
+        plant = control.one_way_plant(pm, inp)
+        run = control.run_closed_loop(plant, control.design(pm))
+        passive = control.run_closed_loop(plant, None)
+        sel = _after(run.t, t_start)
+        f = passenger_figures(run.t, run.signals, t_start)
+        f["arc"] = float(run.arc())
+        f["arc_reduction_pct"] = 100.0 * (1.0 - f["arc"] / float(passive.arc()))
+        for i, name in enumerate(control.CONTROL_INPUTS):
+            f[f"force_{name}_rms"] = _rms(run.force[sel, i])
+        figs.append(f)
+    return Convergence("closed loop (RK4, LQG)", timestep, timestep / 4, _changes(figs[0], figs[1]))
 
 
 def convergence_table(rows: list[Convergence]) -> str:
