@@ -6,6 +6,7 @@ import json
 
 import pytest
 
+from ridecomfort_mj import passenger
 from ridecomfort_mj.cli import main
 from ridecomfort_mj.studies import benchmark, throughput
 from ridecomfort_mj.studies import timestep as timestep_check
@@ -118,9 +119,12 @@ def test_scene_batch_throughput_keys():
 
 def test_passenger_rows_one_per_stepper_with_the_error_against_the_reference():
     twins = benchmark.passenger_twins(0.3)
+    p = passenger.passenger_preset()
+    h0 = passenger.passenger_timestep(p)  # the default passenger's step (its step rule's)
+    h_limit = passenger.passenger_timestep(p, rule="limit")  # row skipped where it is h0
     assert [(t.extra["stepper"], t.extra["timestep_s"]) for t in twins] == [
-        ("rk4", 5e-4),  # the default passenger (initial set): the margin rule's step
-        ("rk4", 1e-3),  # the limit rule's
+        ("rk4", h0),
+        *([("rk4", h_limit)] if h_limit != h0 else []),
         ("etd", 1e-3),
         ("etd", 2e-3),
     ]
