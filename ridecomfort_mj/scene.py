@@ -174,8 +174,8 @@ def build_scene(
     timestep : float, optional
         Step [s]. Default: the passenger model's step, at which the controllers of
         ``control/`` are discretised (a scene loop needs the two equal). Passive rides
-        may use :func:`scene_timestep` (docs/speed.md: the convergence check passes
-        there; 1.25 ms with the modified set, 1.25x fewer steps).
+        may use :func:`scene_timestep` (docs/speed.md, "Step rule (default)": the
+        convergence check passes there; 1.5 ms with the modified set, 1.5x fewer steps).
     """
     pm = pm or psg.load()
     vp = vparams or vehicle.VehicleParameters()
