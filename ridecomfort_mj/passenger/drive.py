@@ -182,8 +182,9 @@ class DrivenRun:
         """The same run sampled every `dt` [s] (every k-th sample, k = dt / timestep).
 
         A passenger stepped finer than a car recorded at 1 ms (e.g. 0.5 ms: the initial
-        stiffness set with ``step_rule="margin"``): this puts both on the car's samples without interpolation. Raises
-        ParameterError unless `dt` is a whole multiple of the run's timestep."""
+        stiffness set with ``step_rule="margin"``): this puts both on the car's samples
+        without interpolation. Raises ParameterError unless `dt` is a whole multiple of
+        the run's timestep."""
         k = dt / self.timestep
         if not (k >= 1 and abs(k - round(k)) < 1e-9):
             raise ParameterError(
