@@ -138,10 +138,19 @@ def test_continuous_closed_loop_eigenvalues_left_half_plane(lqg_c):
     assert np.linalg.eigvals(sub.A - lqg_c.kalman.L @ sub.C_measure).real.max() < 0
 
 
-def test_continuous_and_discrete_gains_agree(lqg_c, lqg_d):
-    # same cost, O(h) apart at h = 1 ms (rectangle-rule cost, sampling)
-    Kc, Kd = lqg_c.lqr.K, lqg_d.lqr.K
-    assert np.abs(Kc - Kd).max() / np.abs(Kc).max() < 0.1
+def test_continuous_and_discrete_gains_agree(pm, lqg_c, lqg_d):
+    """Same cost, O(h) apart (rectangle-rule cost, sampling): 11 % of the largest gain at
+    the default 1 ms, half of it at h / 2 (measured 11.3 / 5.8 / 2.9 % at 1 / 0.5 /
+    0.25 ms)."""
+    h = pm.model.opt.timestep
+    Kc = lqg_c.lqr.K
+
+    def err(K):
+        return np.abs(Kc - K).max() / np.abs(Kc).max()
+
+    e1 = err(lqg_d.lqr.K)
+    e2 = err(ctl.design(psg.load(timestep=h / 2), "discrete").lqr.K)
+    assert e1 < 0.15 and 1.7 < e1 / e2 < 2.3, (e1, e2)
 
 
 def test_active_arc_lower_than_passive_on_nonlinear_model(pm, lqg_d, lqg_c, short_ride):
