@@ -16,7 +16,10 @@ start; its figures are compared after the start transient (t >= ``t_start``):
   transmissibility over :data:`BAND`;
 * **passenger alone** (RK4, driven by the rough-ride seat input): the disc r.m.s. and the
   same seat-to-head transmissibility; measured and reported only (its step is chosen by
-  ``passenger.load``, which this module does not change).
+  ``passenger.load``, which this module does not change);
+* **closed loop** (:func:`check_closed_loop`: the passenger alone with the default LQG
+  designed and sampled at each step): the passenger figures of the active seat, its ARC,
+  the ARC reduction and the seat forces' r.m.s.
 
 The change of a figure is ``|x_h - x_{h/4}| / |x_{h/4}|``; the r.m.s. figures are
 compared one by one, a transmissibility by its largest difference over the band relative
