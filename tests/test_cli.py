@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import subprocess
 import sys
 
@@ -199,6 +200,58 @@ def test_every_command_taking_one_passenger_takes_the_seat_adjustments():
         assert passenger_parameters_from_args(args).seat.lumbar_actuation == "literal", prefix
         checked.append(prefix)
     assert ("study", "control") in checked and ("transmissibility",) in checked
+
+
+def test_every_command_taking_one_passenger_takes_the_step_rule():
+    """`--step-rule limit|margin` (issue 21) goes wherever `--passenger PRESET|FILE` is
+    taken and reaches the passenger's parameters (default: the preset's, "limit"); a
+    non-default rule is no preset any more, so studies record the parameters."""
+    from ridecomfort_mj.cli.options import passenger_parameters_from_args, passenger_spec_from_args
+
+    checked = []
+    for prefix, p in _leaf_parsers(build_parser()):
+        options = {s for a in p._actions for s in a.option_strings}
+        if "--passenger" not in options or prefix in (("study", "sweep-effort"),):
+            continue
+        assert "--step-rule" in options, prefix
+        required = [
+            w
+            for a in p._actions
+            if a.required
+            for w in ([a.option_strings[0], "x"] if a.option_strings else ["x"])
+        ]
+        default = p.parse_args(required)
+        assert passenger_parameters_from_args(default).step_rule == "limit", prefix
+        assert isinstance(passenger_spec_from_args(default), str), prefix
+        margin = p.parse_args([*required, "--step-rule", "margin"])
+        assert passenger_parameters_from_args(margin).step_rule == "margin", prefix
+        assert passenger_spec_from_args(margin).step_rule == "margin", prefix
+        checked.append(prefix)
+    assert ("demo",) in checked and ("study", "control") in checked and ("simulate",) in checked
+
+
+@pytest.mark.parametrize("rule", ["limit", "margin"])
+def test_the_step_rule_reaches_the_scene_run(tmp_path, rule):
+    """`simulate --mode scene --step-rule R`: the saved run's step is the rule's."""
+    from ridecomfort_mj import passenger
+
+    out = tmp_path / "sim"
+    argv = ["simulate", "--mode", "scene", "--duration", "0.2", "--out", str(out), "--no-plots"]
+    assert main([*argv, "--step-rule", rule]) == 0
+    meta = json.loads((out / "run.json").read_text())
+    want = passenger.passenger_timestep(passenger.passenger_preset(), rule=rule)
+    assert want == {"limit": 1e-3, "margin": 5e-4}[rule]
+    assert _find(meta, "timestep") == [want]
+
+
+def _find(d, key):
+    if isinstance(d, dict):
+        return [v for k, v in d.items() if k == key] + [
+            x for v in d.values() for x in _find(v, key)
+        ]
+    if isinstance(d, list):
+        return [x for v in d for x in _find(v, key)]
+    return []
 
 
 def test_study_control_states_the_pull_through_air_share_under_the_literal_reading():
