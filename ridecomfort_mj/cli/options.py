@@ -73,7 +73,7 @@ def add_passenger_argument(parser) -> None:
         default=None,
         help="the RK4 step of the passenger, the scene and the controllers: limit = RK4's "
         "hard stability limit with every one-sided element engaged (1 ms for the initial "
-        "stiffness set), margin = a 2x margin on it (0.5 ms; the rule before issue 21); "
+        "stiffness set), margin = a 2x margin on it (0.5 ms; the earlier default); "
         "default: the passenger's (limit; docs/speed.md, 'Step rule (default)')",
     )
 
