@@ -465,8 +465,9 @@ class PassengerParameters:
     step_rule: StepRule = _p(
         "limit",
         "-",
-        "issue 21 (docs/speed.md, 'Step rule (default)'): the RK4 step at its hard limit "
-        "with every one-sided element engaged, or with a 2x margin (the rule before)",
+        "docs/speed.md, 'Step rule (default)': the RK4 step at its hard stability limit "
+        "with every one-sided element engaged (limit), or with a 2x margin (margin, the "
+        "earlier default)",
         choices=STEP_RULES,
     )
     seat: Seat = field(default_factory=Seat)
