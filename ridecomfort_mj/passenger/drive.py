@@ -181,9 +181,10 @@ class DrivenRun:
     def on_time_base(self, dt: float) -> DrivenRun:
         """The same run sampled every `dt` [s] (every k-th sample, k = dt / timestep).
 
-        A passenger stepped at 0.5 ms (the initial stiffness set) beside a car recorded at
-        1 ms: this puts both on the car's samples without interpolation. Raises
-        ParameterError unless `dt` is a whole multiple of the run's timestep."""
+        A passenger stepped finer than a car recorded at 1 ms (e.g. 0.5 ms: the initial
+        stiffness set with ``step_rule="margin"``): this puts both on the car's samples
+        without interpolation. Raises ParameterError unless `dt` is a whole multiple of
+        the run's timestep."""
         k = dt / self.timestep
         if not (k >= 1 and abs(k - round(k)) < 1e-9):
             raise ParameterError(
@@ -442,6 +443,8 @@ def passenger_parameters(run: SavedRun):
         # saved before issue 11: every run then used the least-energy preload, pads per Table 9
         d.setdefault("equilibrium", "least_energy")
         d.setdefault("backrest_fit", "table9")
+    # saved before issue 21: every run then used the 2x-margin step rule
+    d.setdefault("step_rule", "margin")
     if isinstance(d.get("seat"), Mapping):
         # saved before issue 19: the supports stood where Table 9 puts them, pads push-only
         d["seat"] = {**_SEAT_BEFORE_ISSUE_19, **d["seat"]}
