@@ -140,10 +140,11 @@ def test_passenger_rows_one_per_stepper_with_the_error_against_the_reference():
     twins = benchmark.passenger_twins(0.3)
     p = passenger.passenger_preset()
     h0 = passenger.passenger_timestep(p)  # the default passenger's step (its step rule's)
-    h_limit = passenger.passenger_timestep(p, rule="limit")  # row skipped where it is h0
+    h_margin = passenger.passenger_timestep(p, rule="margin")  # row skipped where it is h0
+    assert (h0, h_margin) == (1e-3, 5e-4)  # the default rule's step and the previous one's
     assert [(t.extra["stepper"], t.extra["timestep_s"]) for t in twins] == [
         ("rk4", h0),
-        *([("rk4", h_limit)] if h_limit != h0 else []),
+        *([("rk4", h_margin)] if h_margin != h0 else []),
         ("etd", 1e-3),
         ("etd", 2e-3),
     ]
@@ -165,14 +166,14 @@ def test_closed_loop_and_scene_rows_one_per_stepper_with_the_error_against_the_r
     cl = benchmark.closed_loop_stepper_twins(0.3)
     sc = benchmark.scene_stepper_twins(0.3)
     assert [(t.extra["stepper"], t.extra["timestep_s"]) for t in cl] == [
-        ("rk4", 5e-4),
         ("rk4", 1e-3),
+        ("rk4", 5e-4),
         ("etd", 1e-3),
         ("etd", 2e-3),
     ]
     assert [(t.extra["stepper"], t.extra["timestep_s"]) for t in sc] == [
-        ("rk4", 5e-4),
         ("rk4", 1e-3),
+        ("rk4", 5e-4),
     ]
     for twins in (cl, sc):
         assert all(t.bare is twins[0].bare for t in twins)

@@ -80,7 +80,7 @@ def passenger_timestep(params: PassengerParameters, rule: str | None = None) -> 
     rule = params.step_rule if rule is None else rule
     if rule not in STEP_RULES:
         raise ParameterError(f"rule must be one of {', '.join(STEP_RULES)}, got {rule!r}")
-    return _timestep_cached(dataclasses.replace(params, step_rule=rule))
+    return _timestep_cached(dataclasses.replace(params, step_rule=rule))  # type: ignore[arg-type]  # checked above
 
 
 def all_engaged_fastest_eigenvalue(model, qpos) -> float:
@@ -179,7 +179,7 @@ def load(
             raise ParameterError(
                 f"step_rule must be one of {', '.join(STEP_RULES)}, got {step_rule!r}"
             )
-        params = dataclasses.replace(params, step_rule=step_rule)
+        params = dataclasses.replace(params, step_rule=step_rule)  # type: ignore[arg-type]
     dt = passenger_timestep(params) if timestep is None else float(timestep)
     if params.equilibrium == "settle":
         pre = settle_preload(params)

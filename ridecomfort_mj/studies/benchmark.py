@@ -55,15 +55,16 @@ ROW_KEYS = (
 #: change of ARC, disc r.m.s. and a_w against RK4 at h / 8 [%], None if not measured).
 STEPPER_KEYS = ("stepper", "rtf", "error_vs_reference_pct")
 #: Passenger rows, one per stepper: (stepper, step [s]; None = the model's RK4 step,
-#: "limit" = ``passenger_timestep(params, rule="limit")``, skipped where it is the model's).
-PASSENGER_STEPPERS = (("rk4", None), ("rk4", "limit"), ("etd", 1e-3), ("etd", 2e-3))
+#: "margin" = the step of the previous default rule, ``passenger_timestep(params,
+#: rule="margin")`` (0.5 ms for the initial set), skipped where it is the model's).
+PASSENGER_STEPPERS = (("rk4", None), ("rk4", "margin"), ("etd", 1e-3), ("etd", 2e-3))
 #: Closed-loop rows (active seat, spec LQG, default passenger), one per stepper, as
 #: :data:`PASSENGER_STEPPERS`.
 CLOSED_LOOP_STEPPERS = PASSENGER_STEPPERS
 #: Scene rows (car + passenger, native tyres), one per stepper: RK4 at the scene's step
-#: (:func:`ridecomfort_mj.scene.scene_timestep`) and at the passenger's limit rule's step
+#: (:func:`ridecomfort_mj.scene.scene_timestep`) and at its step under the "margin" rule
 #: where different. No ETD row: the scene's ETD is not offered (docs/speed.md, section 6).
-SCENE_STEPPERS = (("rk4", None), ("rk4", "limit"))
+SCENE_STEPPERS = (("rk4", None), ("rk4", "margin"))
 #: Keys added by interleaved rows.
 SPREAD_KEYS = (
     "repeats",
@@ -197,8 +198,8 @@ def passenger_twins(
     out = []
     for stepper, h in steppers:
         rule = None
-        if h == "limit":
-            rule, h = "limit", passenger.passenger_timestep(pm.params, rule="limit")
+        if h in passenger.STEP_RULES:
+            rule, h = str(h), passenger.passenger_timestep(pm.params, rule=str(h))
             if h == h0:
                 continue
         h = h0 if h is None else float(h)
@@ -396,8 +397,8 @@ def closed_loop_stepper_twins(
     out = []
     for stepper, h in steppers:
         rule = None
-        if h == "limit":
-            rule, h = "limit", passenger.passenger_timestep(pm.params, rule="limit")
+        if h in passenger.STEP_RULES:
+            rule, h = str(h), passenger.passenger_timestep(pm.params, rule=str(h))
             if h == h0:
                 continue
         h = h0 if h is None else float(h)
@@ -458,8 +459,8 @@ def scene_stepper_twins(
     out = []
     for stepper, h in steppers:
         rule = None
-        if h == "limit":
-            rule, h = "limit", passenger.passenger_timestep(pm.params, rule="limit")
+        if h in passenger.STEP_RULES:
+            rule, h = str(h), scene.scene_timestep(pm, rule=str(h))
             if h == h0:
                 continue
         h = h0 if h is None else float(h)
