@@ -19,8 +19,12 @@ When it is called (the documented interval):
   stage in ``what``);
 * frames (``render.render_runs``) - at the start and after every frame.
 
-The library never prints and never builds a bar; ``ridecomfort_mj.cli`` turns the calls
-into a tqdm bar on stderr.
+The computations never print and never build a bar: the caller passes one. The one bar is
+:class:`ridecomfort_mj.output.ProgressBar` (tqdm on stderr, on a terminal), which the
+commands pass and Python users can pass too::
+
+    from ridecomfort_mj.output import ProgressBar
+    weights.run(100, out="w", progress=ProgressBar("weights"))
 """
 
 from __future__ import annotations

@@ -10,10 +10,10 @@ from __future__ import annotations
 
 import math
 import sys
-from typing import Any
 
 from ridecomfort_mj.errors import ParameterError
 from ridecomfort_mj.io import resultdir
+from ridecomfort_mj.output import ProgressBar  # noqa: F401  (the commands' bar)
 
 #: The command line being run (set by ``cli.main.main``; sys.argv when called otherwise).
 COMMAND_LINE: list[str] = []
@@ -128,133 +128,6 @@ def apply_tls(args) -> None:
         tls_key=args.tls_key,
         config_file=args.dask_config,
     )
-
-
-class ProgressBar:
-    """The one progress bar of the command line: a tqdm bar on stderr fed by the library's
-    ``progress(done, total, what)`` calls (:mod:`ridecomfort_mj.progress`).
-
-    One class, three ways to count:
-
-    * **counts** (``bar(done, total, what)``): runs of a study (`unit`, default ``"run"``;
-      ``what`` shown after the bar, a failed run's message written above it) or the steps
-      of one simulation: with `duration` [s] the steps are shown as simulated seconds with
-      an ETA from the rate so far;
-    * **stages** (:meth:`stage`): one step of `total` per named stage;
-    * **parts** (`parts` = ``[(name, weight), ...]``, :meth:`at`, :meth:`part`): a job of
-      parts of unequal cost, each weight its expected cost; the earlier parts count done.
-
-    `disable`: ``None`` (default) draws only on a terminal (tqdm's rule), ``False`` always,
-    ``True`` never. With
-    `close_at_end` the bar closes itself when ``done`` reaches ``total``; call
-    :meth:`finish` (complete, then close) or :meth:`close` (where it stands) otherwise.
-    """
-
-    def __init__(
-        self,
-        desc: str,
-        unit: str | None = "run",
-        *,
-        duration: float | None = None,
-        total: int | None = None,
-        parts=None,
-        file=None,
-        disable: bool | None = None,
-        close_at_end: bool = True,
-    ):
-        self.desc, self.unit, self.duration = desc, unit, duration
-        self.file, self.disable, self.close_at_end = file, disable, close_at_end
-        self.bar: Any = None  # the tqdm bar, from the first call on
-        self.stages = total
-        self.offset: dict[str, float] = {}
-        self.weight: dict[str, float] = {}
-        self.total = 0.0
-        for name, w in parts or ():
-            if not (math.isfinite(w) and w >= 0):
-                raise ValueError(f"the weight of part {name!r} must be >= 0, got {w!r}")
-            self.offset[name], self.weight[name] = self.total, float(w)
-            self.total += float(w)
-
-    def _open(self, total: float, bar_format: str | None = None, unit: str = "it", initial=0):
-        from tqdm import tqdm
-
-        self.bar = tqdm(
-            total=total,
-            initial=initial,
-            desc=self.desc,
-            unit=unit,
-            file=self.file,
-            disable=self.disable,
-            bar_format=bar_format,
-            dynamic_ncols=True,
-        )
-
-    def __call__(self, done: int, total: int, what: str) -> None:
-        if self.duration is not None or self.unit is None:  # one simulation's steps
-            scale = (self.duration / total) if self.duration and total else 1.0
-            if self.bar is None:
-                unit = "s simulated" if self.duration else what
-                self._open(
-                    total * scale,
-                    "{desc}: {percentage:3.0f}%|{bar}| {n:.4g}/{total:.4g} "
-                    + unit
-                    + " [{elapsed}<{remaining}]",
-                )
-            self.bar.n = done * scale
-            self.bar.refresh()
-            return
-        if self.bar is None:
-            self._open(total, unit=self.unit, initial=done)
-        self.bar.total = total
-        self.bar.n = done
-        self.bar.set_postfix_str(what[:48], refresh=False)
-        if " failed: " in what:
-            self.bar.write(what)
-        self.bar.refresh()
-        if done >= total and self.close_at_end:
-            self.close()
-
-    def stage(self, what: str) -> None:
-        """One more of the `total` stages done; `what` (the stage now starting) shown."""
-        if self.bar is None:
-            self._open(self.stages or 0, unit="stage")
-        self.bar.n += 1
-        self.bar.set_postfix_str(what[:48], refresh=False)
-        self.bar.refresh()
-
-    def at(self, name: str, share: float = 0.0, what: str | None = None) -> None:
-        """Parts: the bar at `share` (0..1) of part `name`; `what` after the bar (default
-        the name)."""
-        if self.bar is None:
-            self._open(
-                self.total, "{desc}: {percentage:3.0f}%|{bar}| [{elapsed}<{remaining}{postfix}]"
-            )
-        share = min(max(float(share), 0.0), 1.0)
-        self.bar.n = self.offset[name] + self.weight[name] * share
-        self.bar.set_postfix_str((what or name)[:48], refresh=False)
-        self.bar.refresh()
-
-    def part(self, name: str):
-        """Parts: the library's ``progress(done, total, what)`` as the share done of part
-        `name` (shown as ``"name done/total what"``)."""
-
-        def progress(done: int, total: int, what: str) -> None:
-            self.at(name, done / total if total > 0 else 1.0, f"{name} {done}/{total} {what}")
-
-        return progress
-
-    def finish(self) -> None:
-        """Show the job complete and close the bar."""
-        if self.bar is not None:
-            self.bar.n = self.bar.total
-            self.bar.refresh()
-        self.close()
-
-    def close(self) -> None:
-        """Close the bar where it stands (a failed job does not show 100 %)."""
-        if self.bar is not None:
-            self.bar.close()
-            self.bar = None
 
 
 def add_rating_arguments(parser) -> None:
