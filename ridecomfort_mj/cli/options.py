@@ -411,3 +411,23 @@ def add_plots_argument(parser, help: str = "skip the PNG plots") -> None:
     """``--no-plots``; hidden old spelling ``--no-plot``."""
     parser.add_argument("--no-plots", action="store_true", help=help)
     old_spelling(parser, "--no-plot", "--no-plots", "no_plots", nargs=0)
+
+
+def add_executor_arguments(p) -> None:
+    """The executor options (:func:`~ridecomfort_mj.cli.options.add_executor_options`) and
+    --seed / --retry-failed / --no-progress of a resumable study."""
+    add_executor_options(p, what="runs")
+    p.add_argument(
+        "--seed",
+        type=int,
+        default=0,
+        help="study seed (>= 0); run i uses SeedSequence(seed, spawn_key=(i,))",
+    )
+    p.add_argument("--retry-failed", action="store_true", help="recompute runs stored as failed")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+
+
+def executor_kwargs(args) -> dict:
+    _common.writable_out(args.out)
+    bar = None if args.no_progress else _common.ProgressBar(f"study {args.study}")
+    return {**executor_from_args(args), "progress": bar, "retry_failed": args.retry_failed}

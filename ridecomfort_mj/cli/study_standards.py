@@ -9,13 +9,14 @@ from pathlib import Path
 
 from ridecomfort_mj.cli import _common
 from ridecomfort_mj.cli.options import (
+    add_executor_arguments,
     add_param_options,
     add_passenger_argument,
     add_road_argument,
     copy_param_files,
+    executor_kwargs,
     study_parameter_specs,
 )
-from ridecomfort_mj.cli.study_weights import add_executor_arguments, executor_kwargs
 from ridecomfort_mj.metrics import vdi2057
 
 

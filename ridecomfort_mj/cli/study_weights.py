@@ -18,26 +18,6 @@ from ridecomfort_mj.cli.param_options import add_param_options, copy_param_files
 from ridecomfort_mj.cli.param_options import study_parameter_specs as specs
 
 
-def add_executor_arguments(p: argparse.ArgumentParser) -> None:
-    """The executor options (:func:`~ridecomfort_mj.cli.options.add_executor_options`) and
-    --seed / --retry-failed / --no-progress of a resumable study."""
-    opt.add_executor_options(p, what="runs")
-    p.add_argument(
-        "--seed",
-        type=int,
-        default=0,
-        help="study seed (>= 0); run i uses SeedSequence(seed, spawn_key=(i,))",
-    )
-    p.add_argument("--retry-failed", action="store_true", help="recompute runs stored as failed")
-    p.add_argument("--no-progress", action="store_true", help="no progress bar")
-
-
-def executor_kwargs(args) -> dict:
-    _common.writable_out(args.out)
-    bar = None if args.no_progress else _common.ProgressBar(f"study {args.study}")
-    return {**opt.executor_from_args(args), "progress": bar, "retry_failed": args.retry_failed}
-
-
 def register_study(sub) -> None:
     p = sub.add_parser(
         "weights",
@@ -62,7 +42,7 @@ def register_study(sub) -> None:
     opt.add_passenger_argument(p)
     opt.add_neck_argument(p)
     add_param_options(p)
-    add_executor_arguments(p)
+    opt.add_executor_arguments(p)
     p.set_defaults(func=run_weights)
 
 
@@ -80,7 +60,7 @@ def run_weights(args) -> int:
         neck_deflection=args.neck_deflection,
         stepper=args.stepper,
     )
-    ex = executor_kwargs(args)
+    ex = opt.executor_kwargs(args)
     if not (args.serial or args.dask or args.scheduler or args.workers):
         ex["backend"] = "batch"  # one machine, no executor option: one process
     result = weights.run(args.runs, out=args.out, seed=args.seed, params=params, **ex)
