@@ -9,6 +9,7 @@ from matplotlib.figure import Figure
 from ridecomfort_mj.metrics import iso2631
 from ridecomfort_mj.plotting import evaluation as ep
 from ridecomfort_mj.plotting import metrics as mp
+from ridecomfort_mj.plotting import ride as ride_plots
 
 
 @pytest.fixture
@@ -58,7 +59,7 @@ def test_passive_stays_visible_under_active_in_the_seat_spectra():
     x = np.sin(2 * np.pi * 3 * t) + 0.1 * np.random.default_rng(0).standard_normal(t.size)
     seat = {k: x for k in report.SEAT_AXES}
     recs = [report.RideRecord(n, t, seat, {}) for n in ("passive", "active")]
-    fig = report.psd_figure(recs, 0.0)
+    fig = ride_plots.psd_figure(recs, 0.0)
     for ax in fig.axes[:3]:  # the three axes; their twins (|W(f)|) come after
         pas, act = (ln for ln in ax.get_lines() if "(unweighted)" in ln.get_label())
         assert pas.get_label().startswith("passive") and act.get_label().startswith("active")
@@ -66,7 +67,7 @@ def test_passive_stays_visible_under_active_in_the_seat_spectra():
         assert pas.get_linewidth() > act.get_linewidth() and pas.get_zorder() < act.get_zorder()
     sig = {f"acc_{s}_z": x for s in ("seat_track", "cushion", "L3", "head")}
     recs = [report.RideRecord(n, t, seat, sig) for n in ("passive", "active")]
-    ax = report.transmissibility_figure(recs, 0.0).axes[0]
+    ax = ride_plots.ride_transmissibility_figure(recs, 0.0).axes[0]
     pas, act = (ln for ln in ax.get_lines() if ln.get_label().startswith("head"))
     assert pas.get_label().endswith("passive") and act.get_label().endswith("active")
     assert pas.get_linewidth() > act.get_linewidth() and pas.get_zorder() < act.get_zorder()
@@ -95,7 +96,9 @@ def test_the_two_apparent_mass_figures_say_what_they_divide_by():
     a = np.random.default_rng(1).standard_normal(t.size)
     rec = report.RideRecord("passive", t, {}, {"force_cushion": 40.0 * a, "acc_cushion_z": a})
     cor = report.Corridor(f, 0.5 * np.ones_like(f), 1.5 * np.ones_like(f), "c", "s", True)
-    ax2 = report.apparent_mass_figure(rec, 0.0, 0.0, cor, static_mass=40.0).axes[0]
+    ax2 = ride_plots.ride_apparent_mass_figure(
+        rec, report.seat_force_on_passenger(rec, 0.0), 0.0, cor, static_mass=40.0
+    ).axes[0]
     assert "cushion-surface acceleration" in ax2.get_title()
     assert "m_static = 40.00 kg" in ax2.get_title() and "m_static" in ax2.get_ylabel()
     (line,) = [ln for ln in ax2.get_lines() if ln.get_label().startswith("model")]

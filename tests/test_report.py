@@ -18,6 +18,7 @@ from scipy import signal
 from ridecomfort_mj import report
 from ridecomfort_mj.cli import main
 from ridecomfort_mj.metrics import spectra
+from ridecomfort_mj.plotting import ride as ride_plots
 
 CHROMIUM = next(
     (shutil.which(b) for b in ("chromium", "chromium-browser", "google-chrome") if shutil.which(b)),
@@ -98,7 +99,9 @@ def test_corridor_hook_draws_behind_the_curve(tmp_path):
         "synthetic",
         normalised=True,
     )
-    fig = report.apparent_mass_figure(rec, 0.0, 0.0, cor, static_mass=m)
+    fig = ride_plots.ride_apparent_mass_figure(
+        rec, report.seat_force_on_passenger(rec, 0.0), 0.0, cor, static_mass=m
+    )
     ax = fig.axes[0]
     assert any("test corridor" in t.get_text() for t in ax.get_legend().get_texts())
     assert "no published corridor" not in ax.get_title()
