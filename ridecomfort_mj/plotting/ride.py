@@ -7,7 +7,7 @@ and the apparent mass at the seat surface. Records are taken duck-typed
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Any
+from typing import Any, TypeAlias
 
 import numpy as np
 
@@ -15,7 +15,8 @@ from ridecomfort_mj.metrics import iso2631, spectra, weighting
 
 #: A ride record or a corridor of :mod:`ridecomfort_mj.report`, taken duck-typed (the report
 #: imports this module, so this module does not import the report).
-RideRecord = Corridor = Any
+RideRecord: TypeAlias = Any
+Corridor: TypeAlias = Any
 
 #: The seat-surface axes of a ride record (ISO 2631-1: x forward, y left, z up).
 SEAT_AXES = ("ax", "ay", "az")

@@ -35,12 +35,11 @@ from typing import Any
 
 import mujoco
 import numpy as np
-from scipy import signal
 
 from ridecomfort_mj import control, passenger, road, scene, vehicle
 from ridecomfort_mj.control import closed_loop
 from ridecomfort_mj.errors import DivergenceError, ParameterError
-from ridecomfort_mj.metrics import arc, iso2631, weighting
+from ridecomfort_mj.metrics import arc, iso2631, spectra, weighting
 from ridecomfort_mj.studies.transmissibility import RoughRide, rough_ride_input
 
 #: Largest allowed change of a ride figure between h and h/4 [-] (issue 13).
@@ -97,28 +96,14 @@ def _rms(x: np.ndarray) -> float:
     return float(np.sqrt(np.mean((x - x.mean()) ** 2)))
 
 
-def _segment(fs: float, n: int) -> int:
-    """Welch segment: 2 s, or half the record when it is shorter than 4 s."""
-    return min(round(2.0 * fs), n // 2)
-
-
 def _band_rms(t: np.ndarray, x: np.ndarray, band=ACC_BAND) -> float:
-    """R.m.s. of `x` within `band` [Hz]: the square root of its Welch PSD integrated."""
-    fs = 1.0 / float(t[1] - t[0])
-    f, pxx = signal.welch(x, fs=fs, nperseg=_segment(fs, len(x)))
+    """R.m.s. of `x` within `band` [Hz]: the square root of its Welch PSD integrated
+    (:func:`ridecomfort_mj.metrics.spectra.psd`, the one segment rule)."""
+    f, pxx = spectra.psd(t, x)
     # bins by a relative tolerance: the step's rounding moves fs by ~1e-12, enough to move
     # the 0.5 Hz or the 80 Hz bin across a band edge between two runs
     sel = (f >= band[0] * (1 - 1e-9)) & (f <= band[1] * (1 + 1e-9))
     return float(np.sqrt(np.sum(pxx[sel]) * (f[1] - f[0])))
-
-
-def _transfer(t: np.ndarray, x: np.ndarray, y: np.ndarray, freqs: np.ndarray) -> np.ndarray:
-    """|S_xy / S_xx| (Welch, Hann, :func:`_segment`) interpolated at `freqs`."""
-    fs = 1.0 / float(t[1] - t[0])
-    n = _segment(fs, len(x))
-    f, sxy = signal.csd(x, y, fs=fs, nperseg=n)
-    _, sxx = signal.welch(x, fs=fs, nperseg=n)
-    return np.interp(freqs, f, np.abs(sxy / sxx))
 
 
 def _changes(a: dict, b: dict) -> dict:
@@ -164,7 +149,7 @@ def passenger_figures(t: np.ndarray, sig: dict, t_start: float) -> dict:
     sel = _after(t, t_start)
     out: dict[str, Any] = {f"{k}_rms": _rms(sig[k][sel]) for k in passenger.DEFLECTIONS}
     out["head_acc_z_rms"] = _band_rms(t[sel], sig["acc_head_z"][sel])
-    out["transmissibility_seat_to_head_z"] = _transfer(
+    out["transmissibility_seat_to_head_z"] = spectra.transfer_magnitude(
         t[sel], sig["acc_seat_track_z"][sel], sig["acc_head_z"][sel], _FREQS
     )
     return out
