@@ -33,7 +33,7 @@ def test_band_rms_of_a_sine_is_its_amplitude_over_root_two():
 
 def test_car_default_step_converges_in_its_displacements_and_velocities():
     m = vehicle.load_model(scene=False)
-    r = ts.check_car(m.opt.timestep, duration=4.0)
+    r = ts.car_convergence(m.opt.timestep, duration=4.0)
     assert m.opt.timestep == 1e-3 and m.opt.integrator == vehicle.INTEGRATORS["implicitfast"]
     for k, v in r.changes.items():
         if k != "seat_track_rr_acc_z_rms":  # reported in docs/speed.md, not converged
@@ -66,7 +66,7 @@ def test_scene_steps_converge(preset, which, rule):
     # 1.5 ms needs the check's full 6 s (docs/speed.md: on 3 s the transmissibility is one
     # 2 s Welch segment and moves 0.13-0.41 % with the seed; on 6 s 0.04-0.15 %)
     duration = 6.0 if h == 1.5e-3 else 3.0
-    r = ts.check_scene(h, duration=duration, pm=pm)
+    r = ts.scene_convergence(h, duration=duration, pm=pm)
     assert r.passes, r.worst
     assert _disc(r.changes) < ts.TOLERANCE
 
@@ -99,8 +99,8 @@ def test_closed_loop_figures_change_to_first_order_in_the_controller_step():
     (default)"): halving h halves every change; the active ARC is within 0.3 % at the
     default 1 ms."""
     h = passenger.passenger_timestep(passenger.passenger_preset())
-    a = ts.check_closed_loop(h, duration=3.0)
-    b = ts.check_closed_loop(h / 2, duration=3.0)
+    a = ts.closed_loop_convergence(h, duration=3.0)
+    b = ts.closed_loop_convergence(h / 2, duration=3.0)
     assert a.changes["arc"] < ts.TOLERANCE
     for k in ("arc", "arc_reduction_pct", "force_F_cH_rms", "force_F_cL_rms"):
         assert 1.6 < a.changes[k] / b.changes[k] < 2.5, (k, a.changes[k], b.changes[k])

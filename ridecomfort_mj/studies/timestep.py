@@ -17,7 +17,7 @@ start; its figures are compared after the start transient (t >= ``t_start``):
 * **passenger alone** (RK4, driven by the rough-ride seat input): the disc r.m.s. and the
   same seat-to-head transmissibility; measured and reported only (its step is chosen by
   ``passenger.load``, which this module does not change);
-* **closed loop** (:func:`check_closed_loop`: the passenger alone with the default LQG
+* **closed loop** (:func:`closed_loop_convergence`: the passenger alone with the default LQG
   designed and sampled at each step): the passenger figures of the active seat, its ARC,
   the ARC reduction and the seat forces' r.m.s.
 
@@ -155,7 +155,7 @@ def passenger_figures(t: np.ndarray, sig: dict, t_start: float) -> dict:
     return out
 
 
-def check_car(
+def car_convergence(
     timestep: float,
     *,
     integrator: str = "implicitfast",
@@ -179,7 +179,7 @@ def check_car(
     )
 
 
-def check_scene(
+def scene_convergence(
     timestep: float,
     *,
     duration: float = 6.0,
@@ -200,7 +200,7 @@ def check_scene(
     return Convergence("scene (RK4)", timestep, timestep / 4, _changes(figs[0], figs[1]))
 
 
-def check_passenger(
+def passenger_convergence(
     timestep: float, *, duration: float = 6.0, t_start: float = 1.0, params=None
 ) -> Convergence:
     """The passenger alone (rough-ride seat input) at `timestep` and `timestep` / 4."""
@@ -213,7 +213,7 @@ def check_passenger(
     return Convergence("passenger alone (RK4)", timestep, timestep / 4, _changes(figs[0], figs[1]))
 
 
-def check_closed_loop(
+def closed_loop_convergence(
     timestep: float, *, duration: float = 6.0, t_start: float = 1.0, params=None
 ) -> Convergence:
     """The closed loop (passenger alone, the rough-ride seat input, the default discrete
@@ -296,15 +296,15 @@ def default_checks(checks=DEFAULT_CHECKS, *, progress=None) -> list[Convergence]
         )
         try:
             if kind == "car":
-                r = check_car(h, integrator=variant)
+                r = car_convergence(h, integrator=variant)
             else:
                 params = passenger.PassengerParameters(stiffness_set=variant)
                 if kind == "scene":
                     if variant not in models:
                         models[variant] = passenger.load(params)
-                    r = check_scene(h, pm=models[variant])
+                    r = scene_convergence(h, pm=models[variant])
                 else:
-                    r = check_passenger(h, params=params)
+                    r = passenger_convergence(h, params=params)
         except (DivergenceError, ParameterError) as exc:
             r = Convergence(
                 name,
