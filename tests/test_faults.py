@@ -860,13 +860,15 @@ def test_render_names_what_a_simulate_scene_output_holds(tmp_path, capsys):
 # ---------------------------------------------------------------------------------------
 
 
-def test_library_builds_no_bar_outside_the_cli():
+def test_only_the_output_layer_builds_a_bar():
+    """The computations never draw a bar: tqdm is imported by ``output.py`` (the one bar,
+    which the commands and Python users pass as ``progress``) and nowhere else."""
     import ast
 
     pkg = ROOT / "ridecomfort_mj"
     offenders = []
     for path in pkg.rglob("*.py"):
-        if "cli" in path.relative_to(pkg).parts:
+        if path.relative_to(pkg).as_posix() == "output.py":
             continue
         for node in ast.walk(ast.parse(path.read_text())):
             names = (
