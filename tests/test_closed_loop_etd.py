@@ -180,3 +180,20 @@ def test_etd_closed_loop_is_within_the_bound_of_rk4_at_an_eighth_of_its_step(
     assert r.diverged is None
     assert {"arc_eq84", "a_w_head_z", "force_hip_rms", "force_thorax_rms"} <= set(r.changes)
     assert r.worst[1] <= ts.ETD_TOLERANCE, r.worst
+
+
+@pytest.mark.parametrize("excitation", ["A", "C", "bump"])
+def test_default_rk4_closed_loop_is_converged_at_a_fixed_controller(passenger_model, excitation):
+    """The stepper check of the default closed loop (RK4 at the limit rule's 1 ms): the same
+    controller (designed and sampled at 1 ms), the plant stepped by RK4 at 1 ms against
+    RK4 at 1/8 ms with the force held over the substeps, within 0.3 % on ARC, the discs,
+    a_w and the actuator forces (docs/speed.md, "Step rule (default)": what moves with a
+    redesign at h/4 is the controller's sample time, not the integration)."""
+    h = passenger_model.model.opt.timestep
+    assert h == pytest.approx(1e-3)
+    r = ts.check_closed_loop_against_reference(
+        h, ts.etd_seat_input(excitation, 3.0), passenger_model, stepper="rk4", label=excitation
+    )
+    assert r.diverged is None
+    assert {"arc_eq84", "force_hip_rms", "force_lumbar_rms"} <= set(r.changes)
+    assert r.worst[1] <= ts.ETD_TOLERANCE, r.worst
