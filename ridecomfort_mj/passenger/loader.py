@@ -179,7 +179,7 @@ def load(
             raise ParameterError(
                 f"step_rule must be one of {', '.join(STEP_RULES)}, got {step_rule!r}"
             )
-        params = dataclasses.replace(params, step_rule=step_rule)  # type: ignore[arg-type]
+        params = dataclasses.replace(params, step_rule=step_rule)  # type: ignore[arg-type]  # checked above
     dt = passenger_timestep(params) if timestep is None else float(timestep)
     if params.equilibrium == "settle":
         pre = settle_preload(params)
