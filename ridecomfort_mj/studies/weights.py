@@ -73,7 +73,6 @@ STUDY = "weights"
 #: Modules a worker process imports before its first run (see runner._preload_of).
 WORKER_PRELOAD = runner.RIDE_WORKER_PRELOAD
 SEATS = ("fl", "fr", "rl", "rr")
-ROAD_CLASSES = road_mod.ISO8608_CLASSES
 #: Largest |q| accepted for the disc deflections (absolute, static part included) before a
 #: run counts as runaway. Assumed: the lumbar discs are ~9-11 mm thick (ARCHITECTURE,
 #: Tables 10-11), so 10 mm of axial compression (or extension), 50 mm of shear or 1 rad of
@@ -139,7 +138,10 @@ class WeightsParameters:
                 f"(at least one running-r.m.s. window), got {self.duration!r}"
             )
         road_mod.road_name(
-            self.road_class, ROAD_CLASSES, what="road class", error=runner.StudyInputError
+            self.road_class,
+            road_mod.ISO8608_CLASSES,
+            what="road class",
+            error=runner.StudyInputError,
         )
         if not (
             isinstance(self.psd_scale, (int, float))
@@ -196,7 +198,7 @@ def scaled_iso8608(road_class: str, length: float, *, seed: int, psd_scale: floa
     G_d(n0) = psd_scale · G_d,class(n0) with the same phases: a continuous roughness scale
     (psd_scale = 4 is one ISO class up).
     """
-    road_class = road_mod.road_name(road_class, ROAD_CLASSES, what="road class")
+    road_class = road_mod.road_name(road_class, road_mod.ISO8608_CLASSES, what="road class")
     base = road_mod.iso8608(road_class, length, seed=seed)
     a = math.sqrt(psd_scale)
     gd0 = psd_scale * road_mod.class_gd0(road_class)
