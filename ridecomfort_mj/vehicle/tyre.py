@@ -67,6 +67,19 @@ def normal_force(compression, vertical_stiffness):
         Tyre compression q_t [m], positive when pressed into the road.
     vertical_stiffness : array_like
         k_t [N/m] (Eq. 67).
+
+    Returns
+    -------
+    ndarray
+        Normal force N >= 0 [N]; zero while the tyre is off the road (q_t < 0).
+
+    Examples
+    --------
+    A linear spring in compression, no pull when the wheel lifts off:
+
+    >>> from ridecomfort_mj.vehicle import tyre
+    >>> tyre.normal_force([0.01, 0.0, -0.01], 2.0e5)
+    array([2000.,    0.,    0.])
     """
     return np.asarray(vertical_stiffness) * np.maximum(np.asarray(compression, float), 0.0)
 
@@ -91,6 +104,21 @@ def slip(u, v, wheel_speed, radius, *, v_reg: float = V_REGULARIZATION):
         Fore-aft slip [-], in [-1, 1]; > 0 when driving, < 0 when braking.
     alpha : ndarray
         Side-slip angle [rad]; positive alpha gives a positive (leftward) force.
+
+    Examples
+    --------
+    Free rolling (R_t w_t = U) has no slip; a wheel spinning 2 % faster than it rolls
+    has s = 0.02 / 1.02, and a leftward drift V = 1 m/s at U = 20 m/s gives
+    alpha = -atan(1/20):
+
+    >>> import math
+    >>> from ridecomfort_mj.vehicle import tyre
+    >>> s, alpha = tyre.slip(20.0, 0.0, 20.0 / 0.313, 0.313)
+    >>> float(s), float(alpha)
+    (0.0, -0.0)
+    >>> s, alpha = tyre.slip(20.0, 1.0, 1.02 * 20.0 / 0.313, 0.313)
+    >>> bool(math.isclose(s, 0.02 / 1.02)), bool(math.isclose(alpha, -math.atan(0.05)))
+    (True, True)
     """
     u = np.asarray(u, float)
     v = np.asarray(v, float)
@@ -122,6 +150,33 @@ def dugoff(s, alpha, normal, cx, cy, mu):
     -------
     fx, fy : ndarray
         Longitudinal and lateral force in the wheel frame [N]; |(fx, fy)| <= mu N.
+
+    Examples
+    --------
+    Table 13's front tyre (C_x = 166050 N, C_y = 68000 N/rad, mu = 0.75) at N = 4000 N.
+    No slip, no force; small slip is in the linear range (lambda >= 1, Eq. 43):
+    F_x = C_x s / (1 - |s|), F_y = C_y tan(alpha):
+
+    >>> import math
+    >>> from ridecomfort_mj.vehicle import tyre
+    >>> fx, fy = tyre.dugoff(0.0, 0.0, 4000.0, 166050.0, 68000.0, 0.75)
+    >>> float(fx), float(fy)
+    (0.0, 0.0)
+    >>> fx, fy = tyre.dugoff(0.001, 0.0, 4000.0, 166050.0, 68000.0, 0.75)
+    >>> bool(math.isclose(fx, 166050.0 * 0.001 / 0.999))
+    True
+    >>> fx, fy = tyre.dugoff(0.0, 0.001, 4000.0, 166050.0, 68000.0, 0.75)
+    >>> bool(math.isclose(fy, 68000.0 * math.tan(0.001)))
+    True
+
+    At alpha = 0.3 rad the linear force C_y tan(alpha) = 21 kN would exceed
+    mu N = 3000 N; Eq. 44-45 give lambda = mu N / (2 C_y tan(alpha)) and
+    |F| = mu N (1 - lambda / 2), below the friction limit:
+
+    >>> fx, fy = tyre.dugoff(0.0, 0.3, 4000.0, 166050.0, 68000.0, 0.75)
+    >>> lam = 3000.0 / (2 * 68000.0 * math.tan(0.3))
+    >>> bool(math.isclose(fy, 3000.0 * (1 - lam / 2))), bool(fy < 3000.0)
+    (True, True)
     """
     s = np.asarray(s, float)
     normal = np.maximum(np.asarray(normal, float), 0.0)
@@ -155,6 +210,47 @@ def tyre_force_scalar(
     Same equations as :func:`normal_force`, :func:`slip` and :func:`dugoff` (a test checks
     they agree); this form is ~10x faster per wheel than NumPy on 4-element arrays and is
     what the callback uses.
+
+    Parameters
+    ----------
+    u, v : float
+        Wheel-centre velocity along the wheel heading and its left normal [m/s].
+    wheel_speed : float
+        Wheel angular velocity about its axle, positive rolling forward [rad/s].
+    compression : float
+        Tyre compression q_t [m] (Eq. 56), positive into the road.
+    k_t : float
+        Vertical tyre stiffness [N/m] (Eq. 67).
+    radius : float
+        Rolling radius R_t [m].
+    cx, cy : float
+        Dugoff coefficients C_x [N], C_y [N/rad] (Table 13).
+    mu : float
+        Friction coefficient [-].
+    v_reg : float
+        Regularisation speed [m/s].
+
+    Returns
+    -------
+    tuple of float
+        ``(fx, fy, N, s, alpha)``: wheel-frame forces [N], normal force [N], slip [-],
+        side-slip angle [rad].
+
+    Examples
+    --------
+    The scalar law agrees with the vectorised functions (here at s = 0.02 / 1.02,
+    alpha = -atan(0.05), q_t = 0.02 m):
+
+    >>> import math
+    >>> from ridecomfort_mj.vehicle import tyre
+    >>> fx, fy, n, s, alpha = tyre.tyre_force_scalar(
+    ...     20.0, 1.0, 1.02 * 20.0 / 0.313, 0.02, 2.0e5, 0.313, 166050.0, 68000.0, 0.75
+    ... )
+    >>> n
+    4000.0
+    >>> gx, gy = tyre.dugoff(s, alpha, n, 166050.0, 68000.0, 0.75)
+    >>> bool(math.isclose(fx, gx)), bool(math.isclose(fy, gy))
+    (True, True)
     """
     n = k_t * compression if compression > 0.0 else 0.0
     rw = radius * wheel_speed
@@ -192,6 +288,18 @@ class TyreSet:
         Dugoff coefficients [N], [N/rad], Table 13.
     mu : ndarray (4,)
         Friction coefficient [-], Table 13.
+
+    Examples
+    --------
+    :meth:`VehicleParameters.tyres` fills it from Table 13: front C_y = 68000 N/rad,
+    rear 48000 N/rad, R_t = 0.313 m:
+
+    >>> from ridecomfort_mj.vehicle.parameters import VehicleParameters
+    >>> t = VehicleParameters().tyres()
+    >>> t.cy
+    array([68000., 68000., 48000., 48000.])
+    >>> t.rolling_radius
+    array([0.313, 0.313, 0.313, 0.313])
     """
 
     vertical_stiffness: np.ndarray
@@ -207,6 +315,20 @@ class TyreState:
 
     All live in one (7, 4) array :attr:`values` (rows in :attr:`FIELDS` order) so a run can
     record them with one copy; the named attributes are views of its rows.
+
+    Attributes
+    ----------
+    values : ndarray (7, 4)
+        Rows: normal force [N], fx [N], fy [N] (wheel frame), slip [-], slip angle [rad],
+        compression [m], road height [m]; columns fl, fr, rl, rr.
+
+    Examples
+    --------
+    >>> from ridecomfort_mj.vehicle.tyre import TyreState
+    >>> st = TyreState()
+    >>> st.values[0] = 1000.0
+    >>> st.normal_force
+    array([1000., 1000., 1000., 1000.])
     """
 
     FIELDS = ("normal_force", "fx", "fy", "slip", "slip_angle", "compression", "road_height")
@@ -239,6 +361,28 @@ def slip_loop_rate(tyres: TyreSet, spin_inertia) -> float:
     the largest ``R_t^2 C_x / (J_t v_reg)`` of the four wheels, ``spin_inertia`` J_t
     [kg m^2] per wheel. An explicit step h is stable for rate * h < 2 (Euler-type) or
     < 2.78 (RK4); Table 13 gives 1656 1/s.
+
+    Parameters
+    ----------
+    tyres : TyreSet
+        Per-corner tyre parameters (R_t [m], C_x [N] used).
+    spin_inertia : array_like
+        Spin inertia J_t of each wheel about its axle [kg m^2].
+
+    Returns
+    -------
+    float
+        Largest loop rate of the four wheels [1/s].
+
+    Examples
+    --------
+    Table 13 (R_t = 0.313 m, C_x,f = 166050 N, J_t = 1.965 kg m^2), v_reg = 5 m/s:
+    0.313^2 * 166050 / (1.965 * 5) = 1656 1/s:
+
+    >>> from ridecomfort_mj.vehicle import tyre
+    >>> from ridecomfort_mj.vehicle.parameters import VehicleParameters
+    >>> round(tyre.slip_loop_rate(VehicleParameters().tyres(), 1.965))
+    1656
     """
     return float(
         np.max(
@@ -257,6 +401,8 @@ _INSTALLED: set[int] = set()
 class TyreForces:
     """Context manager installing the tyre forces of one car model as ``mjcb_passive``.
 
+    Usage (needs a car model; see :func:`ridecomfort_mj.vehicle.car.load_model`):
+
     >>> with TyreForces(model, tyres, road.height) as tf:   # doctest: +SKIP
     ...     mujoco.mj_step(model, data, nstep=1000)
     ...     tf.state.normal_force
@@ -272,6 +418,10 @@ class TyreForces:
         ``road_height(x, y) -> z`` [m], vectorised, world coordinates.
     prefix : str
         Name prefix of the car's elements (e.g. after ``MjSpec.attach``).
+    road_height_scalar : callable, optional
+        ``road_height_scalar(x, y) -> z`` [m] for one point (the Python hot path); default:
+        the road's ``height_at`` when ``road_height`` is a bound method of a road, else a
+        wrapper of ``road_height``.
 
     native : bool, optional
         Use the C callback of :mod:`ridecomfort_mj.vehicle.native` (bit-identical to the
@@ -286,6 +436,14 @@ class TyreForces:
     counted twice). The forces are computed per ``MjData`` (several datas, e.g. from
     ``mujoco.rollout``, are fine); :attr:`state` holds the last evaluation of any of them.
     :attr:`is_native` says which path is installed (set on entering the ``with`` block).
+
+    Raises
+    ------
+    ParameterError
+        If the timestep is too large for the explicit slip loop
+        (:func:`slip_loop_rate` x dt >= 2, RK4: 2.78), or ``native=True`` cannot be met.
+    RuntimeError
+        On entering, if tyre forces are already installed for this model.
     """
 
     def __init__(
@@ -491,6 +649,17 @@ class TyreForces:
 
         Returns the world-frame contact forces (4 x 3) [N] and updates :attr:`state` and the
         application points; does not touch ``data``.
+
+        Parameters
+        ----------
+        data : mujoco.MjData
+            Data of the model this instance was built for, after ``mj_forward`` (or a
+            step) so that ``xpos``, ``xmat``, ``cvel`` and ``subtree_com`` are current.
+
+        Returns
+        -------
+        ndarray (4, 3)
+            Contact-patch force of each corner in world axes [N] (z up).
         """
         t = self.tyres
         centre = data.xpos[self._wheel]  # (4, 3) wheel centres
@@ -594,7 +763,33 @@ def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 
 def corner_array(values: Sequence[float]) -> np.ndarray:
-    """Array of four per-corner values in :data:`CORNERS` order."""
+    """Array of four per-corner values in :data:`CORNERS` order.
+
+    Parameters
+    ----------
+    values : sequence of float
+        One value per corner, in the order fl, fr, rl, rr.
+
+    Returns
+    -------
+    ndarray (4,)
+        The values as floats.
+
+    Raises
+    ------
+    ParameterError
+        If there are not exactly four values.
+
+    Examples
+    --------
+    >>> from ridecomfort_mj.vehicle import tyre
+    >>> tyre.corner_array([1, 2, 3, 4])
+    array([1., 2., 3., 4.])
+    >>> tyre.corner_array([1, 2])
+    Traceback (most recent call last):
+    ...
+    ridecomfort_mj.errors.ParameterError: expected 4 values for corners ...got shape (2,)
+    """
     a = np.asarray(values, float)
     if a.shape != (4,):
         raise ParameterError(f"expected 4 values for corners {CORNERS}, got shape {a.shape}")
