@@ -22,6 +22,64 @@ class VehicleParameters:
     Every field carries its unit, source and allowed range
     (:func:`ridecomfort_mj.provenance.param`); :func:`ridecomfort_mj.provenance.provenance_table`
     prints them. A value outside its range raises ParameterError naming the field.
+
+    Attributes
+    ----------
+    gravity : float
+        g [m/s^2].
+    total_mass, mass_ratio : float
+        M [kg] and m_s / (4 m_t) [-] (Eq. 65 splits M into sprung and unsprung mass).
+    wheelbase, a_over_b, track, cg_height : float
+        L [m], a/b [-] (sprung CG position), w [m], h [m].
+    arb_lever : float
+        l_a [m] (not used by the model).
+    pitch_inertia, yaw_inertia, roll_inertia : float
+        J_p, J_y, J_r [kg m^2].
+    wheel_radius, wheel_inertia : float
+        R_t [m] and spin inertia J_t [kg m^2].
+    ride_frequency_front, ride_frequency_rear, wheel_hop_frequency : float
+        Design frequencies nu_ride,f, nu_ride,r, nu_W.H. [Hz] (Eq. 67-68 turn them into
+        stiffnesses).
+    roll_stiffness_front_per_deg, roll_stiffness_rear_per_deg : float
+        Total roll stiffness per axle [N m/deg] (Eq. 70).
+    damping_ratio_front, damping_ratio_rear : float
+        zeta_f, zeta_r [-] (Eq. 69).
+    friction : float
+        Tyre-road friction mu [-].
+    cx_front, cy_front, cx_rear, cy_rear : float
+        Dugoff coefficients C_x [N], C_y [N/rad] (Eq. 43).
+    wheel_mass, wheel_diametral_inertia, knuckle_inertia : float
+        Assumed split of the unsprung mass: wheel [kg], wheel inertia about a diameter
+        [kg m^2], knuckle inertia about each axis [kg m^2].
+
+    Raises
+    ------
+    ParameterError
+        A field outside its range, or an unsprung mass per corner not above
+        ``wheel_mass``.
+
+    Examples
+    --------
+    Table 13's car: M = 1372.97 kg with m_s / (4 m_t) = 6 gives m_s = 6/7 M (Eq. 65);
+    the stiffnesses of Eq. 67-68 give back the design frequencies, and the static tyre
+    loads carry the whole weight M g:
+
+    >>> import math
+    >>> from ridecomfort_mj.vehicle.parameters import VehicleParameters
+    >>> p = VehicleParameters()
+    >>> round(p.sprung_mass, 2), round(p.unsprung_mass, 3)
+    (1176.83, 49.035)
+    >>> round(math.sqrt(p.spring_front / p.corner_sprung_mass_front) / (2 * math.pi), 6)
+    1.120485
+    >>> round(math.sqrt(p.tyre_stiffness / p.unsprung_mass) / (2 * math.pi), 6)
+    10.5
+    >>> total = sum(p.static_normal_force(c) for c in ("fl", "fr", "rl", "rr"))
+    >>> round(total / (p.total_mass * p.gravity), 12)
+    1.0
+    >>> VehicleParameters(friction=-1.0)
+    Traceback (most recent call last):
+    ...
+    ridecomfort_mj.errors.ParameterError: friction = -1 - is outside the allowed range (0, 2]...
     """
 
     gravity: float = param(9.81, "m/s^2", "Table 13 (g)", low=0.0)
@@ -189,23 +247,97 @@ class VehicleParameters:
         return self.arb_roll_stiffness_rear / self.track**2
 
     def corner_sprung_mass(self, corner: str) -> float:
-        """Sprung mass carried by corner `c` [kg] (Eq. 66 static distribution)."""
+        """Sprung mass carried by `corner` [kg] (Eq. 66 static distribution).
+
+        Parameters
+        ----------
+        corner : str
+            One of ``"fl"``, ``"fr"``, ``"rl"``, ``"rr"`` (only the axle letter is read).
+
+        Returns
+        -------
+        float
+            m_sf or m_sr [kg].
+        """
         return self.corner_sprung_mass_front if corner[0] == "f" else self.corner_sprung_mass_rear
 
     def spring(self, corner: str) -> float:
-        """Suspension spring rate of corner `c` [N/m] (Eq. 68)."""
+        """Suspension spring rate of `corner` [N/m] (Eq. 68).
+
+        Parameters
+        ----------
+        corner : str
+            One of ``"fl"``, ``"fr"``, ``"rl"``, ``"rr"`` (only the axle letter is read).
+
+        Returns
+        -------
+        float
+            k_f or k_r [N/m].
+        """
         return self.spring_front if corner[0] == "f" else self.spring_rear
 
     def damper(self, corner: str) -> float:
-        """Suspension damping of corner `c` [N s/m] (Eq. 69)."""
+        """Suspension damping of `corner` [N s/m] (Eq. 69).
+
+        Parameters
+        ----------
+        corner : str
+            One of ``"fl"``, ``"fr"``, ``"rl"``, ``"rr"`` (only the axle letter is read).
+
+        Returns
+        -------
+        float
+            b_f or b_r [N s/m].
+
+        Examples
+        --------
+        Eq. 69: b_r = 2 zeta_r m_sr (2 pi nu_ride,r) with zeta_r = 0.47, nu = 1.167136 Hz:
+
+        >>> import math
+        >>> from ridecomfort_mj.vehicle.parameters import VehicleParameters
+        >>> p = VehicleParameters()
+        >>> b = 2 * 0.47 * p.corner_sprung_mass_rear * 2 * math.pi * 1.167136
+        >>> bool(math.isclose(p.damper("rr"), b))
+        True
+        """
         return self.damper_front if corner[0] == "f" else self.damper_rear
 
     def suspension_preload(self, corner: str) -> float:
-        """Static spring compression q_c(0) = m_c g / k_c [m], Eq. 72."""
+        """Static spring compression q_c(0) = m_c g / k_c [m], Eq. 72.
+
+        Parameters
+        ----------
+        corner : str
+            One of ``"fl"``, ``"fr"``, ``"rl"``, ``"rr"`` (only the axle letter is read).
+
+        Returns
+        -------
+        float
+            Compression [m], positive.
+
+        Examples
+        --------
+        With k = m (2 pi nu)^2 (Eq. 68) the sag is g / (2 pi nu)^2, 0.198 m at 1.12 Hz:
+
+        >>> from ridecomfort_mj.vehicle.parameters import VehicleParameters
+        >>> round(VehicleParameters().suspension_preload("fl"), 4)
+        0.1979
+        """
         return self.corner_sprung_mass(corner) * self.gravity / self.spring(corner)
 
     def tyre_preload(self, corner: str) -> float:
-        """Static tyre compression q_tc(0) = (m_t + m_c) g / k_t [m], Eq. 72."""
+        """Static tyre compression q_tc(0) = (m_t + m_c) g / k_t [m], Eq. 72.
+
+        Parameters
+        ----------
+        corner : str
+            One of ``"fl"``, ``"fr"``, ``"rl"``, ``"rr"`` (only the axle letter is read).
+
+        Returns
+        -------
+        float
+            Compression [m], positive.
+        """
         return (
             (self.unsprung_mass + self.corner_sprung_mass(corner))
             * self.gravity
@@ -213,17 +345,54 @@ class VehicleParameters:
         )
 
     def static_normal_force(self, corner: str) -> float:
-        """Static tyre load (m_t + m_c) g [N], Eq. 66 plus the unsprung weight."""
+        """Static tyre load (m_t + m_c) g [N], Eq. 66 plus the unsprung weight.
+
+        Parameters
+        ----------
+        corner : str
+            One of ``"fl"``, ``"fr"``, ``"rl"``, ``"rr"`` (only the axle letter is read).
+
+        Returns
+        -------
+        float
+            Normal force [N].
+        """
         return (self.unsprung_mass + self.corner_sprung_mass(corner)) * self.gravity
 
     def wheel_centre(self, corner: str) -> np.ndarray:
-        """Wheel centre from the sprung CG in the chassis frame [m], Eq. 49."""
+        """Wheel centre from the sprung CG in the chassis frame [m], Eq. 49.
+
+        Parameters
+        ----------
+        corner : str
+            ``"fl"``, ``"fr"``, ``"rl"`` or ``"rr"`` (axle letter, then side letter).
+
+        Returns
+        -------
+        ndarray (3,)
+            (x forward, y left, z up) [m].
+
+        Examples
+        --------
+        The rear right wheel is b behind, w/2 to the right of and h - R_t below the CG:
+
+        >>> from ridecomfort_mj.vehicle.parameters import VehicleParameters
+        >>> VehicleParameters().wheel_centre("rr").round(4)
+        array([-1.6736, -0.8075, -0.227 ])
+        """
         x = self.a if corner[0] == "f" else -self.b
         y = self.track / 2 if corner[1] == "l" else -self.track / 2
         return np.array([x, y, -(self.cg_height - self.wheel_radius)])
 
     def tyres(self) -> TyreSet:
-        """Per-corner tyre parameters for :class:`ridecomfort_mj.vehicle.tyre.TyreForces`."""
+        """Per-corner tyre parameters for :class:`ridecomfort_mj.vehicle.tyre.TyreForces`.
+
+        Returns
+        -------
+        TyreSet
+            k_t (Eq. 67), free radius R_t + q_tc(0) (Eq. 72), R_t, C_x, C_y and mu of
+            Table 13, in the order fl, fr, rl, rr.
+        """
         front = [c[0] == "f" for c in CORNERS]
         return TyreSet(
             vertical_stiffness=np.full(4, self.tyre_stiffness),
@@ -242,6 +411,19 @@ class SeatTrackPositions:
     assumed sedan package: front seat tracks 1.25 m behind the front axle, rear ones 0.90 m
     further back (0.65 m ahead of the rear axle), seat centrelines +-0.37 m from the car's
     centre, floor 0.29 m above the road (z = 0.29 - h).
+
+    Attributes
+    ----------
+    fl, fr, rl, rr : tuple of float
+        (x forward, y left, z up) of each seat track from the sprung CG [m].
+
+    Examples
+    --------
+    The front tracks are 1.25 m behind the front axle (a = 1.1314 m ahead of the CG):
+
+    >>> from ridecomfort_mj.vehicle.parameters import SeatTrackPositions, VehicleParameters
+    >>> round(VehicleParameters().a - SeatTrackPositions().fl[0], 3)
+    1.25
     """
 
     fl: tuple[float, float, float] = (-0.1186, 0.37, -0.25)
