@@ -47,6 +47,50 @@ class Actuators:
         Force the observer's B u uses. "applied" (default): each actuator has a force
         sensor (assumed: a load cell or bladder-pressure sensor), so the observer knows the
         real input; "commanded": the observer assumes the actuator is ideal.
+
+    Raises
+    ------
+    ControlDesignError
+        A negative or non-finite delay, a bandwidth not > 0, a force limit not positive
+        (or not 1 or 3 numbers), an unknown ``observer_input``.
+
+    Examples
+    --------
+    A 3 ms pure delay at h = 1 ms holds every command back three steps (phase -2π f τ):
+
+    >>> import numpy as np
+    >>> from ridecomfort_mj.control.actuators import Actuators
+    >>> d = Actuators(delay=0.003).dynamics(1e-3)
+    >>> [float(d.step(np.full(3, v))[0]) for v in (1.0, 2.0, 3.0, 4.0, 5.0)]
+    [0.0, 0.0, 0.0, 1.0, 2.0]
+
+    The Tustin Padé is all-pass: |(c z + 1) / (z + c)| = 1 on the unit circle; its step
+    response starts at c (non-minimum-phase undershoot) and settles at the unit DC gain:
+
+    >>> d = Actuators(pade_delay=0.02).dynamics(1e-3)
+    >>> z = np.exp(1j * np.linspace(0.1, 3.0, 5))
+    >>> np.abs((d.pade_c * z + 1) / (z + d.pade_c)).round(12)
+    array([1., 1., 1., 1., 1.])
+    >>> y = [float(d.step(np.ones(3))[0]) for _ in range(2000)]
+    >>> round(y[0], 4), round(y[0] - (1 - 20) / (1 + 20), 12), round(y[-1], 9)
+    (-0.9048, 0.0, 1.0)
+
+    The first-order lag's exact discretization a = exp(-2π f_b h) is 3 dB down
+    (1/√2 = 0.7071) at its bandwidth f_b:
+
+    >>> a = Actuators(bandwidth_hz=5.0).dynamics(1e-3).lag_a
+    >>> w = 2 * np.pi * 5.0
+    >>> round(float(abs((1 - a) / (1 - a * np.exp(-1j * w * 1e-3)))), 4)
+    0.7071
+
+    Limits clip at ±limit, push-only at zero:
+
+    >>> Actuators(force_limit=100.0, push_only=True).dynamics(1e-3).step([-50.0, 50.0, 500.0])
+    array([  0.,  50., 100.])
+    >>> Actuators(delay=-1.0)
+    Traceback (most recent call last):
+    ...
+    ridecomfort_mj.errors.ControlDesignError: actuator delay must be a finite number >= 0 s, ...
     """
 
     delay: float = 0.0
@@ -88,17 +132,58 @@ class Actuators:
             )
 
     def delay_steps(self, h: float) -> int:
-        """The pure delay in whole steps of `h` [s]."""
+        """The pure delay in whole steps of `h` [s].
+
+        Parameters
+        ----------
+        h : float
+            Timestep [s], > 0.
+
+        Returns
+        -------
+        int
+            ``round(delay / h)``.
+
+        Examples
+        --------
+        >>> from ridecomfort_mj.control.actuators import Actuators
+        >>> Actuators(delay=0.02).delay_steps(1e-3)
+        20
+        """
         return round(self.delay / h)
 
     def limits(self) -> np.ndarray | None:
-        """Per-actuator force limits [N] (3,), or None."""
+        """Per-actuator force limits [N] (3,), or None.
+
+        Returns
+        -------
+        ndarray (3,) or None
+            A scalar limit broadcast to the three actuators [N]; None when unlimited.
+
+        Examples
+        --------
+        >>> from ridecomfort_mj.control.actuators import Actuators
+        >>> Actuators(force_limit=250.0).limits()
+        array([250., 250., 250.])
+        """
         if self.force_limit is None:
             return None
         return np.broadcast_to(np.asarray(self.force_limit, float), (3,)).copy()
 
     def is_ideal(self) -> bool:
-        """No dynamics, no limits."""
+        """No dynamics, no limits.
+
+        Returns
+        -------
+        bool
+            True when the applied force equals the command.
+
+        Examples
+        --------
+        >>> from ridecomfort_mj.control.actuators import IDEAL, Actuators
+        >>> IDEAL.is_ideal(), Actuators(push_only=True).is_ideal()
+        (True, False)
+        """
         return (
             self.delay == 0
             and self.pade_delay == 0
@@ -108,13 +193,43 @@ class Actuators:
         )
 
     def dynamics(self, h: float) -> ActuatorDynamics:
-        """A fresh per-step realization at timestep `h` [s]."""
+        """A fresh per-step realization at timestep `h` [s].
+
+        Parameters
+        ----------
+        h : float
+            Timestep [s], > 0.
+
+        Returns
+        -------
+        ActuatorDynamics
+            Initially at rest (zero buffers and states).
+        """
         return ActuatorDynamics(self, h)
 
 
 class ActuatorDynamics:
     """The per-step actuator model of :class:`Actuators` (state: delay buffer, Padé and lag
-    states). :meth:`step` maps the command u_k (3,) [N] to the applied force."""
+    states). :meth:`step` maps the command u_k (3,) [N] to the applied force.
+
+    Parameters
+    ----------
+    act : Actuators
+        The actuator description.
+    h : float
+        Timestep [s], > 0.
+
+    Examples
+    --------
+    A Padé delay of exactly one timestep (T = h) gives c = 0: F_k = u_{k-1}, the one-step
+    pure delay:
+
+    >>> import numpy as np
+    >>> from ridecomfort_mj.control.actuators import ActuatorDynamics, Actuators
+    >>> d = ActuatorDynamics(Actuators(pade_delay=1e-3), 1e-3)
+    >>> [float(d.step(np.full(3, v))[0]) for v in (1.0, 2.0, 3.0)]
+    [0.0, 1.0, 2.0]
+    """
 
     def __init__(self, act: Actuators, h: float):
         self.nd = act.delay_steps(h)
@@ -132,7 +247,18 @@ class ActuatorDynamics:
         self.push = act.push_only
 
     def step(self, u: np.ndarray) -> np.ndarray:
-        """Applied force of this step for command `u` [N]."""
+        """Applied force of this step for command `u` [N].
+
+        Parameters
+        ----------
+        u : array_like (3,)
+            Commanded force of each actuator [N].
+
+        Returns
+        -------
+        ndarray (3,)
+            Applied force [N] after delay, Padé, lag, limit and push-only clip.
+        """
         u = np.asarray(u, float)
         if self.nd:
             self.buf[self.k % (self.nd + 1)] = u
@@ -154,7 +280,32 @@ class ActuatorDynamics:
 
 def pade_phase(f, T: float) -> np.ndarray:
     """Closed-form phase [rad] of the first-order Padé delay ``(1 - sT/2)/(1 + sT/2)`` at
-    frequency `f` [Hz]: ``-2 atan(π f T)`` (the pure delay's is ``-2π f T``)."""
+    frequency `f` [Hz]: ``-2 atan(π f T)`` (the pure delay's is ``-2π f T``).
+
+    Parameters
+    ----------
+    f : array_like
+        Frequency [Hz].
+    T : float
+        Delay [s].
+
+    Returns
+    -------
+    ndarray
+        Phase [rad], in (-π, 0].
+
+    Examples
+    --------
+    At f = 1/(π T) the Padé lags by π/2, where the pure delay lags by 2 rad; at low
+    frequency both agree (-2π f T):
+
+    >>> import math
+    >>> from ridecomfort_mj.control.actuators import pade_phase
+    >>> float(pade_phase(1 / (math.pi * 0.2), 0.2)) == -math.pi / 2
+    True
+    >>> round(float(pade_phase(0.01, 0.2) / (-2 * math.pi * 0.01 * 0.2)), 4)
+    1.0
+    """
     return -2.0 * np.arctan(np.pi * np.asarray(f, float) * T)
 
 
