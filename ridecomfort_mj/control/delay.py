@@ -50,7 +50,35 @@ def _discrete(lqg: LQGDesign) -> float:
 
 
 def delay_steps(delay: float, h: float) -> int:
-    """A delay [s] in whole steps of `h` [s], rounded as :meth:`Actuators.delay_steps`."""
+    """A delay [s] in whole steps of `h` [s], rounded as :meth:`Actuators.delay_steps`.
+
+    Parameters
+    ----------
+    delay : float
+        Pure delay [s], finite, >= 0.
+    h : float
+        Sample time [s], > 0.
+
+    Returns
+    -------
+    int
+        ``round(delay / h)``.
+
+    Raises
+    ------
+    ControlDesignError
+        A negative or non-finite delay.
+
+    Examples
+    --------
+    >>> from ridecomfort_mj.control.delay import delay_steps
+    >>> delay_steps(0.0304, 0.001), delay_steps(0.0, 0.001)
+    (30, 0)
+    >>> delay_steps(-0.01, 0.001)
+    Traceback (most recent call last):
+    ...
+    ridecomfort_mj.errors.ControlDesignError: actuator delay must be a finite number >= 0 s, ...
+    """
     if not (math.isfinite(delay) and delay >= 0):
         raise ControlDesignError(f"actuator delay must be a finite number >= 0 s, got {delay!r}")
     return round(delay / h)
@@ -69,11 +97,50 @@ def delayed_loop_matrix(
     steps : int
         Delay d in samples of the design's dt (>= 0; 0 is the ideal actuator).
     observer_input : {"commanded", "applied"}
+        Force the observer's ``Γ_u u`` uses (see the module docstring).
 
     Returns
     -------
     (n + n_c + 3 d, n + n_c + 3 d) array
         ``z⁺ = M z`` with ``z = [x; x̂; c_{k-1}; …; c_{k-d}]`` (units of the states, N).
+
+    Raises
+    ------
+    ControlDesignError
+        A continuous design, an unknown `observer_input` or a negative or fractional
+        `steps`.
+
+    Examples
+    --------
+    A one-state loop with a closed form: the integrator ``x⁺ = x + h u`` (h = 0.01 s, the
+    first actuator only, measured directly), a deadbeat observer (L = 1, so ``x̂ = x`` one
+    step after the applied force is known) and ``K h = g = 0.5``. With a delay of d steps
+    ``x_{k+1} = x_k − g x_{k−d}``, stable iff ``g < 2 cos(d π / (2 d + 1))`` (1, 0.618,
+    0.445 for d = 1, 2, 3): d = 3 (30 ms) is the first unstable delay. At d = 0 the root
+    is 1 − g = 0.5, at d = 1 the roots of ``z² − z + g`` have |z| = √g:
+
+    >>> import control as ct
+    >>> import numpy as np
+    >>> from ridecomfort_mj.control import delay, lqg, plant
+    >>> h = 0.01
+    >>> B = np.zeros((1, 7))
+    >>> B[0, 0] = h
+    >>> C = np.zeros((12, 1))
+    >>> C[6, 0] = 1.0  # q_seat_cushion
+    >>> sys = ct.ss([[1.0]], B, C, np.zeros((12, 7)), h,
+    ...             inputs=list(plant.CONTROL_INPUTS + plant.DISTURBANCE_INPUTS),
+    ...             outputs=list(plant.ARC_TERMS + plant.MEASUREMENTS + plant.ACCELERATIONS))
+    >>> sub = plant.PassengerSubsystem(sys, {}, np.zeros(3), np.zeros(1), 0.0)
+    >>> K = np.array([[0.5 / h], [0.0], [0.0]])
+    >>> L = np.array([[1.0, 0.0, 0.0]])
+    >>> toy = lqg.LQGDesign(sub, lqg.LQRDesign(K, None, None, None, None, h),
+    ...                     lqg.KalmanDesign(L, None, None, None, None, h),
+    ...                     lqg.NoiseModel(), 1.0, 0.0, 0.0)
+    >>> M = delay.delayed_loop_matrix(toy, 1, observer_input="applied")
+    >>> M.shape  # x, x̂ and one delayed command per actuator
+    (5, 5)
+    >>> round(float(np.abs(np.linalg.eigvals(M)).max()), 6) == round(0.5**0.5, 6)
+    True
     """
     h = _discrete(lqg)
     if observer_input not in OBSERVER_INPUTS:
@@ -114,13 +181,48 @@ def delayed_loop_matrix(
 def delayed_spectral_radius(
     lqg: LQGDesign, delay: float, *, observer_input: str = "commanded"
 ) -> float:
-    """Largest |eigenvalue| of :func:`delayed_loop_matrix` at `delay` [s] (< 1: stable)."""
+    """Largest |eigenvalue| of :func:`delayed_loop_matrix` at `delay` [s] (< 1: stable).
+
+    Parameters
+    ----------
+    lqg : LQGDesign
+        A discrete design.
+    delay : float
+        Pure actuator delay [s], rounded to whole samples of the design's dt.
+    observer_input : {"commanded", "applied"}
+        Force the observer uses.
+
+    Returns
+    -------
+    float
+        Spectral radius [-] of the loop's transition matrix.
+
+    Raises
+    ------
+    ControlDesignError
+        A continuous design, a negative delay or an unknown `observer_input`.
+    """
     d = delay_steps(delay, _discrete(lqg))
     return _radius(delayed_loop_matrix(lqg, d, observer_input=observer_input))
 
 
 def is_delay_stable(lqg: LQGDesign, delay: float, *, observer_input: str = "commanded") -> bool:
-    """True if the linear loop with a pure delay of `delay` [s] is asymptotically stable."""
+    """True if the linear loop with a pure delay of `delay` [s] is asymptotically stable.
+
+    Parameters
+    ----------
+    lqg : LQGDesign
+        A discrete design.
+    delay : float
+        Pure actuator delay [s].
+    observer_input : {"commanded", "applied"}
+        Force the observer uses.
+
+    Returns
+    -------
+    bool
+        ``delayed_spectral_radius(...) < 1``.
+    """
     return delayed_spectral_radius(lqg, delay, observer_input=observer_input) < 1.0
 
 
@@ -143,6 +245,59 @@ def destabilising_delay(
     stable: then it lies beyond ``max(delays)``), the bracket ``[last stable, first
     unstable]`` [s], the spectral radius of the ideal-actuator loop, and every delay
     evaluated with its spectral radius ``[[delay_s, radius], ...]``.
+
+    Parameters
+    ----------
+    lqg : LQGDesign
+        A discrete design.
+    delays : sequence of float
+        Scan grid [s] (default :data:`DEFAULT_DELAY_GRID`, 0-0.2 s).
+    resolution : float
+        Width of the final bracket [s], > 0 (at least one sample).
+    observer_input : {"commanded", "applied"}
+        Force the observer uses.
+
+    Returns
+    -------
+    dict
+        As above; delays in s, spectral radii dimensionless.
+
+    Raises
+    ------
+    ControlDesignError
+        A continuous design, a resolution not > 0 or an empty grid.
+
+    Examples
+    --------
+    A one-state loop with a closed form: the integrator ``x⁺ = x + h u`` (h = 0.01 s, the
+    first actuator only, measured directly), a deadbeat observer (L = 1, so ``x̂ = x`` one
+    step after the applied force is known) and ``K h = g = 0.5``. With a delay of d steps
+    ``x_{k+1} = x_k − g x_{k−d}``, stable iff ``g < 2 cos(d π / (2 d + 1))`` (1, 0.618,
+    0.445 for d = 1, 2, 3): d = 3 (30 ms) is the first unstable delay. At d = 0 the root
+    is 1 − g = 0.5, at d = 1 the roots of ``z² − z + g`` have |z| = √g:
+
+    >>> import control as ct
+    >>> import numpy as np
+    >>> from ridecomfort_mj.control import delay, lqg, plant
+    >>> h = 0.01
+    >>> B = np.zeros((1, 7))
+    >>> B[0, 0] = h
+    >>> C = np.zeros((12, 1))
+    >>> C[6, 0] = 1.0  # q_seat_cushion
+    >>> sys = ct.ss([[1.0]], B, C, np.zeros((12, 7)), h,
+    ...             inputs=list(plant.CONTROL_INPUTS + plant.DISTURBANCE_INPUTS),
+    ...             outputs=list(plant.ARC_TERMS + plant.MEASUREMENTS + plant.ACCELERATIONS))
+    >>> sub = plant.PassengerSubsystem(sys, {}, np.zeros(3), np.zeros(1), 0.0)
+    >>> K = np.array([[0.5 / h], [0.0], [0.0]])
+    >>> L = np.array([[1.0, 0.0, 0.0]])
+    >>> toy = lqg.LQGDesign(sub, lqg.LQRDesign(K, None, None, None, None, h),
+    ...                     lqg.KalmanDesign(L, None, None, None, None, h),
+    ...                     lqg.NoiseModel(), 1.0, 0.0, 0.0)
+    >>> r = delay.destabilising_delay(toy, observer_input="applied")
+    >>> r["destabilising_delay_s"], r["bracket_s"], r["spectral_radius_at_0"]
+    (0.03, [0.02, 0.03], 0.5)
+    >>> delay.is_delay_stable(toy, 0.02, observer_input="applied")
+    True
     """
     h = _discrete(lqg)
     if not (resolution > 0 and math.isfinite(resolution)):
