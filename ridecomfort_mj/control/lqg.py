@@ -45,6 +45,34 @@ def uncontrollable_unstable_modes(
     (A, B) is stabilizable iff the result is empty. A mode λ is uncontrollable when
     ``[λI - A, B]`` loses rank (smallest singular value below ``rank_tol`` times the
     largest).
+
+    Parameters
+    ----------
+    A : array_like (n, n)
+        State matrix.
+    B : array_like (n, m)
+        Input matrix.
+    dt : float
+        0 for continuous time (not stable: Re λ >= -tol), else the sample time [s]
+        (not stable: |λ| >= 1 - tol).
+    tol : float
+        Stability margin of the test [-].
+    rank_tol : float
+        Relative singular-value threshold of the rank test [-].
+
+    Returns
+    -------
+    ndarray
+        The offending eigenvalues (empty when (A, B) is stabilizable).
+
+    Examples
+    --------
+    The unstable mode λ = 1 of a diagonal system is not reached by an input on the stable
+    mode only:
+
+    >>> from ridecomfort_mj.control.lqg import uncontrollable_unstable_modes
+    >>> uncontrollable_unstable_modes([[1.0, 0.0], [0.0, -1.0]], [[0.0], [1.0]])
+    array([1.])
     """
     A = np.asarray(A, float)
     B = np.asarray(B, float)
@@ -60,12 +88,56 @@ def uncontrollable_unstable_modes(
 
 
 def is_stabilizable(A, B, dt: float = 0.0) -> bool:
-    """PBH stabilizability of (A, B) (continuous: Re λ < 0; discrete: |λ| < 1)."""
+    """PBH stabilizability of (A, B) (continuous: Re λ < 0; discrete: |λ| < 1).
+
+    Parameters
+    ----------
+    A, B : array_like
+        State (n, n) and input (n, m) matrices.
+    dt : float
+        0 (continuous) or the sample time [s].
+
+    Returns
+    -------
+    bool
+        True when every not-stable mode is controllable.
+
+    Examples
+    --------
+    >>> from ridecomfort_mj.control.lqg import is_stabilizable
+    >>> is_stabilizable([[1.0, 0.0], [0.0, -1.0]], [[0.0], [1.0]])
+    False
+    >>> is_stabilizable([[-1.0, 0.0], [0.0, 1.0]], [[0.0], [1.0]])
+    True
+    """
     return uncontrollable_unstable_modes(A, B, dt).size == 0
 
 
 def is_detectable(A, C, dt: float = 0.0) -> bool:
-    """PBH detectability of (A, C): duality with stabilizability of (Aᵀ, Cᵀ)."""
+    """PBH detectability of (A, C): duality with stabilizability of (Aᵀ, Cᵀ).
+
+    Parameters
+    ----------
+    A, C : array_like
+        State (n, n) and output (p, n) matrices.
+    dt : float
+        0 (continuous) or the sample time [s].
+
+    Returns
+    -------
+    bool
+        True when every not-stable mode is observable.
+
+    Examples
+    --------
+    A double integrator is detectable from its position, not from its velocity (the
+    position's offset never shows):
+
+    >>> from ridecomfort_mj.control.lqg import is_detectable
+    >>> A = [[0.0, 1.0], [0.0, 0.0]]
+    >>> is_detectable(A, [[1.0, 0.0]]), is_detectable(A, [[0.0, 1.0]])
+    (True, False)
+    """
     return uncontrollable_unstable_modes(np.asarray(A).T, np.asarray(C).T, dt).size == 0
 
 
@@ -99,9 +171,18 @@ def _square_psd(name: str, M, n: int, *, strict: bool) -> np.ndarray:
 class LQRDesign:
     """State feedback ``u = -K x`` minimizing Eq. 86.
 
-    ``K`` (nu, nx); ``P`` (nx, nx) Riccati solution (cost ``x0ᵀ P x0``, in the units of
-    J); ``poles`` closed-loop eigenvalues of ``A - B K``; ``dt`` 0 (continuous) or the
-    sample time; ``Q``, ``R`` the weights as used (discrete: already times dt).
+    Attributes
+    ----------
+    K : ndarray (nu, nx)
+        Feedback gain [units of u per unit of x; N/m, N/rad, N s/m for the passenger].
+    P : ndarray (nx, nx)
+        Riccati solution: the optimal cost from x0 is ``x0ᵀ P x0`` (units of J).
+    poles : ndarray
+        Closed-loop eigenvalues of ``A - B K`` [1/s] (continuous) or [-] (discrete).
+    Q, R : ndarray
+        The weights as used (discrete designs: already times dt).
+    dt : float
+        0 (continuous) or the sample time [s].
     """
 
     K: np.ndarray
@@ -117,11 +198,59 @@ def lqr(A, B, Q, R, dt: float = 0.0, N=None) -> LQRDesign:
     discrete (``dt > 0``: ``ct.dlqr``, J = Σ_k xᵀQx + uᵀRu + 2xᵀNu) model; N (nx, nu) is
     the cross weight (default 0).
 
+    Parameters
+    ----------
+    A : array_like (nx, nx)
+        State matrix.
+    B : array_like (nx, nu) or (nx,)
+        Input matrix.
+    Q : array_like (nx, nx)
+        State weight, symmetric positive semi-definite.
+    R : array_like (nu, nu) or float
+        Input weight, symmetric positive definite.
+    dt : float
+        0 for continuous time, else the sample time [s], >= 0.
+    N : array_like (nx, nu), optional
+        Cross weight.
+
+    Returns
+    -------
+    LQRDesign
+        Gain, Riccati solution and closed-loop poles.
+
     Raises
     ------
     ControlDesignError
         Wrong shapes, Q not symmetric PSD, R not symmetric PD, or (A, B) not stabilizable
         (the message lists the offending eigenvalues).
+
+    Examples
+    --------
+    The double integrator with Q = I, R = 1 has the Riccati solution
+    P = [[√3, 1], [1, √3]] and K = [1, √3]; the closed loop s² + √3 s + 1 has
+    ω_n = 1 rad/s and ζ = √3/2:
+
+    >>> import numpy as np
+    >>> from ridecomfort_mj.control import lqg
+    >>> d = lqg.lqr([[0.0, 1.0], [0.0, 0.0]], [[0.0], [1.0]], np.eye(2), 1.0)
+    >>> bool(np.allclose(d.P, [[3**0.5, 1.0], [1.0, 3**0.5]]))
+    True
+    >>> bool(np.allclose(d.K, [[1.0, 3**0.5]]))
+    True
+    >>> bool(np.allclose(np.abs(d.poles), 1.0)), bool(np.allclose(-d.poles.real, 3**0.5 / 2))
+    (True, True)
+
+    Discrete: ``x⁺ = x + h u`` with q = r = 1 solves ``h² P² − h² P − 1 = 0``:
+
+    >>> h = 0.01
+    >>> d = lqg.lqr([[1.0]], [[h]], [[1.0]], [[1.0]], dt=h)
+    >>> P = (h**2 + (h**4 + 4 * h**2) ** 0.5) / (2 * h**2)
+    >>> bool(np.isclose(d.P[0, 0], P)), bool(np.isclose(d.K[0, 0], P * h / (1 + h**2 * P)))
+    (True, True)
+    >>> lqg.lqr([[1.0, 0.0], [0.0, -1.0]], [[0.0], [1.0]], np.eye(2), 1.0)
+    Traceback (most recent call last):
+    ...
+    ridecomfort_mj.errors.ControlDesignError: (A, B) is not stabilizable: 1 unstable mode(s)...
     """
     A = np.atleast_2d(np.asarray(A, float))
     B = np.asarray(B, float)
@@ -159,7 +288,21 @@ def lqr(A, B, Q, R, dt: float = 0.0, N=None) -> LQRDesign:
 class KalmanDesign:
     """Stationary Kalman filter. Continuous: ``x̂' = A x̂ + B u + L (y - C x̂)``;
     discrete (prediction form): ``x̂[k+1] = A x̂[k] + B u[k] + L (y[k] - C x̂[k])``.
-    ``poles``: eigenvalues of ``A - L C``."""
+    ``poles``: eigenvalues of ``A - L C``.
+
+    Attributes
+    ----------
+    L : ndarray (nx, ny)
+        Observer gain [units of x per unit of y].
+    P : ndarray (nx, nx)
+        Stationary estimation-error covariance (units of x²).
+    poles : ndarray
+        Eigenvalues of ``A - L C``.
+    QN, RN : ndarray
+        Process- and sensor-noise intensities as used (see :func:`kalman`).
+    dt : float
+        0 (continuous) or the sample time [s].
+    """
 
     L: np.ndarray
     P: np.ndarray
@@ -176,6 +319,43 @@ def kalman(A, G, C, QN, RN, dt: float = 0.0) -> KalmanDesign:
     Continuous QN, RN are spectral densities (white noise); discrete ones are per-sample
     covariances. Raises :class:`ControlDesignError` for wrong shapes, QN not PSD, RN not
     PD or (A, C) not detectable.
+
+    Parameters
+    ----------
+    A : array_like (nx, nx)
+        State matrix.
+    G : array_like (nx, nw) or (nx,)
+        Process-noise input matrix.
+    C : array_like (ny, nx)
+        Measurement matrix.
+    QN : array_like (nw, nw)
+        Process-noise intensity (continuous) or covariance (discrete), PSD.
+    RN : array_like (ny, ny)
+        Sensor-noise intensity or covariance, PD.
+    dt : float
+        0 (continuous) or the sample time [s].
+
+    Returns
+    -------
+    KalmanDesign
+        Gain, error covariance and observer poles.
+
+    Raises
+    ------
+    ControlDesignError
+        As above.
+
+    Examples
+    --------
+    A double integrator measured in position, unit white noise on its acceleration and on
+    the sensor (the dual of the LQR example of :func:`lqr`): P = [[√2, 1], [1, √2]],
+    L = [√2, 1]ᵀ and observer poles (−1 ± j)/√2:
+
+    >>> import numpy as np
+    >>> from ridecomfort_mj.control import lqg
+    >>> k = lqg.kalman([[0.0, 1.0], [0.0, 0.0]], [[0.0], [1.0]], [[1.0, 0.0]], 1.0, 1.0)
+    >>> bool(np.allclose(k.L, [[2**0.5], [1.0]])), bool(np.allclose(np.abs(k.poles), 1.0))
+    (True, True)
     """
     A = np.atleast_2d(np.asarray(A, float))
     n = A.shape[0]
@@ -224,7 +404,30 @@ class NoiseModel:
     disturbances, 1000 N leaves a margin.
     ``sensor_std`` [m] per measurement; assumed 10 µm (a displacement transducer's
     resolution). The continuous design uses the equivalent spectral densities
-    QN = σ² h, RN = σ_v² h (the white noise whose h-sample average has variance σ²)."""
+    QN = σ² h, RN = σ_v² h (the white noise whose h-sample average has variance σ²).
+
+    Attributes
+    ----------
+    process_std : tuple of 4 float
+        Per-sample standard deviation of a_U_s [m/s²], a_W_s [m/s²], alpha_p [rad/s²],
+        theta_p [rad].
+    force_std : float
+        Process noise on each actuator input column [N].
+    sensor_std : tuple of 3 float
+        Measurement noise of each displacement sensor [m].
+
+    Examples
+    --------
+    The discrete covariances are the squares of the standard deviations; the continuous
+    densities are those times h:
+
+    >>> from ridecomfort_mj.control.lqg import NoiseModel
+    >>> QN, RN = NoiseModel().matrices(0.001, 0.001)
+    >>> QN.diagonal()
+    array([1.e+00, 1.e+00, 1.e+00, 1.e-04, 1.e+06, 1.e+06, 1.e+06])
+    >>> NoiseModel().matrices(0.0, 0.001)[1].diagonal()
+    array([1.e-13, 1.e-13, 1.e-13])
+    """
 
     process_std: tuple[float, float, float, float] = (1.0, 1.0, 1.0, 0.01)
     force_std: float = 1000.0
@@ -239,7 +442,27 @@ class NoiseModel:
         }
 
     def matrices(self, dt: float, h: float) -> tuple[np.ndarray, np.ndarray]:
-        """(QN, RN) for the noise inputs [a_U_s, a_W_s, alpha_p, theta_p, F_cH, F_cL, F_cT]."""
+        """(QN, RN) for the noise inputs [a_U_s, a_W_s, alpha_p, theta_p, F_cH, F_cL, F_cT].
+
+        Parameters
+        ----------
+        dt : float
+            Design sample time [s]; 0 for a continuous design.
+        h : float
+            Model timestep [s] (scales the continuous densities).
+
+        Returns
+        -------
+        QN : ndarray (7, 7)
+            Diagonal process-noise covariance [units²] (continuous: density, times h).
+        RN : ndarray (3, 3)
+            Diagonal sensor-noise covariance [m²] (continuous: density, times h).
+
+        Raises
+        ------
+        ControlDesignError
+            Wrong lengths, negative process or force noise, or a sensor noise not > 0.
+        """
         ps = np.asarray(self.process_std, float)
         ss = np.asarray(self.sensor_std, float)
         if ps.shape != (4,) or ss.shape != (3,):
@@ -293,7 +516,29 @@ diverge on the bump there) and 0.2 on the default ``initial_settle`` (9.1 % agai
 
 
 def default_noise(observer: str) -> NoiseModel:
-    """The noise model that goes with an observer choice (:data:`OBSERVERS`)."""
+    """The noise model that goes with an observer choice (:data:`OBSERVERS`).
+
+    Parameters
+    ----------
+    observer : {"spec", "seat-track-input"}
+        Observer choice.
+
+    Returns
+    -------
+    NoiseModel
+        :data:`SPEC_NOISE` or :data:`SEAT_TRACK_INPUT_NOISE`.
+
+    Raises
+    ------
+    ControlDesignError
+        An unknown observer.
+
+    Examples
+    --------
+    >>> from ridecomfort_mj.control import lqg
+    >>> lqg.default_noise("spec").process_std
+    (5.0, 5.0, 5.0, 0.01)
+    """
     if observer not in OBSERVERS:
         raise ControlDesignError(f"observer must be one of {OBSERVERS}, got {observer!r}")
     return SPEC_NOISE if observer == "spec" else SEAT_TRACK_INPUT_NOISE
@@ -303,7 +548,25 @@ def arc_state_weight(
     sub: PassengerSubsystem, weights: Mapping[str, float] = arc_mod.EQ84_WEIGHTS
 ) -> np.ndarray:
     """Q of Eq. 87 / Table 18: ``Σ_i (w_i / q0_i²) e_i e_iᵀ`` on the six ARC deflection
-    states [1/m², 1/rad²]."""
+    states [1/m², 1/rad²].
+
+    Parameters
+    ----------
+    sub : PassengerSubsystem
+        The linear passenger subsystem (its ``q0`` and ARC output rows are used).
+    weights : mapping of str to float
+        w_i per ARC term [-] (default Eq. 84's).
+
+    Returns
+    -------
+    ndarray (n, n)
+        State weight Q.
+
+    Raises
+    ------
+    ControlDesignError
+        A static deflection q0 that is 0 or not finite.
+    """
     n = sub.sys.nstates
     Q = np.zeros((n, n))
     for i, term in enumerate(ARC_TERMS):
@@ -320,7 +583,29 @@ def arc_state_weight(
 @dataclass(frozen=True)
 class LQGDesign:
     """LQR and Kalman designs on one passenger subsystem (both continuous or both
-    discrete), with the time it took [s]."""
+    discrete), with the time it took [s].
+
+    Attributes
+    ----------
+    subsystem : PassengerSubsystem
+        The design model.
+    lqr : LQRDesign
+        State feedback (comfort cost: on the passenger states plus the filter states).
+    kalman : KalmanDesign
+        Observer.
+    noise : NoiseModel
+        Noise model the observer was designed with.
+    R : float
+        Control weight [1/N²].
+    design_time, linearize_time : float
+        Wall-clock time of the design and of the linearization [s].
+    observer : {"spec", "seat-track-input"}
+        Observer choice.
+    cost : {"arc", "comfort"}
+        LQR cost.
+    comfort : ComfortFilter or None
+        The comfort design's weighting filters.
+    """
 
     subsystem: PassengerSubsystem
     lqr: LQRDesign
@@ -389,6 +674,24 @@ def design(
     comfort_weights : dict, optional
         ρ per comfort channel [s⁴/m²] (default :data:`DEFAULT_COMFORT_WEIGHTS`); only
         with ``cost="comfort"``.
+    pm : PassengerModel
+        The passenger model (linearized unless `subsystem` is given).
+    weights : mapping of str to float
+        ARC weights w_i of Eq. 84 [-].
+    subsystem : PassengerSubsystem, optional
+        A linearization to reuse (its ``dt`` decides discrete or continuous).
+
+    Returns
+    -------
+    LQGDesign
+        The LQR, the observer and the noise model they were designed with.
+
+    Raises
+    ------
+    ControlDesignError
+        An unknown observer or cost, ``comfort_weights`` without ``cost="comfort"``, R not
+        a positive number, actuators not a non-empty subset of :data:`CONTROL_INPUTS`,
+        or a failed LQR / Kalman check (:func:`lqr`, :func:`kalman`).
     """
     if observer not in OBSERVERS:
         raise ControlDesignError(f"observer must be one of {OBSERVERS}, got {observer!r}")
