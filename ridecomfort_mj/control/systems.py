@@ -44,6 +44,50 @@ def controller_system(lqg: LQGDesign) -> ct.StateSpace:
     :data:`~ridecomfort_mj.control.MEASUREMENTS`) and, for the ``seat-track-input``
     observer only, the four disturbances; outputs the commanded forces ``F_cH, F_cL,
     F_cT`` [N]. ``x̂⁺ = (Φ − Γ_u K) x̂ + Γ_y y (+ Γ_w w)``, ``u = −K x̂``.
+
+    Parameters
+    ----------
+    lqg : LQGDesign
+        A discrete design.
+
+    Returns
+    -------
+    control.StateSpace
+        The controller, sample time the design's dt [s].
+
+    Raises
+    ------
+    ControlDesignError
+        A continuous design.
+
+    Examples
+    --------
+    The one-state loop of :func:`ridecomfort_mj.control.delay.destabilising_delay`
+    (``x⁺ = x + h u``, h = 0.01 s, deadbeat observer L = 1, ``K h = 0.5``):
+
+    >>> import control as ct
+    >>> import numpy as np
+    >>> from ridecomfort_mj.control import lqg, plant, systems
+    >>> h = 0.01
+    >>> B = np.zeros((1, 7))
+    >>> B[0, 0] = h
+    >>> C = np.zeros((12, 1))
+    >>> C[6, 0] = 1.0  # q_seat_cushion
+    >>> sys = ct.ss([[1.0]], B, C, np.zeros((12, 7)), h,
+    ...             inputs=list(plant.CONTROL_INPUTS + plant.DISTURBANCE_INPUTS),
+    ...             outputs=list(plant.ARC_TERMS + plant.MEASUREMENTS + plant.ACCELERATIONS))
+    >>> sub = plant.PassengerSubsystem(sys, {}, np.zeros(3), np.zeros(1), 0.0)
+    >>> K = np.array([[0.5 / h], [0.0], [0.0]])
+    >>> L = np.array([[1.0, 0.0, 0.0]])
+    >>> toy = lqg.LQGDesign(sub, lqg.LQRDesign(K, None, None, None, None, h),
+    ...                     lqg.KalmanDesign(L, None, None, None, None, h),
+    ...                     lqg.NoiseModel(), 1.0, 0.0, 0.0)
+
+    Here ``Φ − Γ_u K = (1 − L) − h K = −0.5`` and the controller is −50 / (z + 0.5) [N/m]:
+
+    >>> c = systems.controller_system(toy)
+    >>> c.A, c.C[0]
+    (array([[-0.5]]), array([-50.]))
     """
     h = _discrete(lqg)
     comp = compensator(lqg, h)
@@ -73,7 +117,53 @@ def closed_loop_system(lqg: LQGDesign) -> ct.StateSpace:
 
     Inputs: the seat-track disturbances ``a_U_s, a_W_s, alpha_p, theta_p``; outputs the six
     ARC deflections [m, rad], the accelerations :data:`ACCELERATIONS` [m/s²] and the
-    commanded forces [N]."""
+    commanded forces [N].
+
+    Parameters
+    ----------
+    lqg : LQGDesign
+        A discrete design.
+
+    Returns
+    -------
+    control.StateSpace
+        The closed loop, sample time the design's dt [s].
+
+    Raises
+    ------
+    ControlDesignError
+        A continuous design.
+
+    Examples
+    --------
+    The one-state loop of :func:`ridecomfort_mj.control.delay.destabilising_delay`
+    (``x⁺ = x + h u``, h = 0.01 s, deadbeat observer L = 1, ``K h = 0.5``):
+
+    >>> import control as ct
+    >>> import numpy as np
+    >>> from ridecomfort_mj.control import lqg, plant, systems
+    >>> h = 0.01
+    >>> B = np.zeros((1, 7))
+    >>> B[0, 0] = h
+    >>> C = np.zeros((12, 1))
+    >>> C[6, 0] = 1.0  # q_seat_cushion
+    >>> sys = ct.ss([[1.0]], B, C, np.zeros((12, 7)), h,
+    ...             inputs=list(plant.CONTROL_INPUTS + plant.DISTURBANCE_INPUTS),
+    ...             outputs=list(plant.ARC_TERMS + plant.MEASUREMENTS + plant.ACCELERATIONS))
+    >>> sub = plant.PassengerSubsystem(sys, {}, np.zeros(3), np.zeros(1), 0.0)
+    >>> K = np.array([[0.5 / h], [0.0], [0.0]])
+    >>> L = np.array([[1.0, 0.0, 0.0]])
+    >>> toy = lqg.LQGDesign(sub, lqg.LQRDesign(K, None, None, None, None, h),
+    ...                     lqg.KalmanDesign(L, None, None, None, None, h),
+    ...                     lqg.NoiseModel(), 1.0, 0.0, 0.0)
+
+    Separation principle: the closed-loop poles are the regulator's 1 − K h = 0.5 and the
+    deadbeat observer's 0:
+
+    >>> cl = systems.closed_loop_system(toy)
+    >>> np.sort(np.abs(np.linalg.eigvals(cl.A))).round(12)
+    array([0. , 0.5])
+    """
     _discrete(lqg)
     plant = lqg.subsystem.sys
     ctrl = controller_system(lqg)
@@ -94,6 +184,62 @@ def return_difference(lqg: LQGDesign, freqs_hz=None, *, state_feedback: bool = F
     ``z = exp(j 2π f h)`` on `freqs_hz` (default 400 points, 0.01 Hz to Nyquist).
 
     Returns ``{"min": σ_min, "at_hz": f, "freqs_hz", "sigma_min"}``.
+
+    Parameters
+    ----------
+    lqg : LQGDesign
+        A discrete design (``state_feedback=True`` needs ``cost="arc"``).
+    freqs_hz : array_like, optional
+        Frequencies [Hz].
+    state_feedback : bool
+        Full-state LQR loop instead of the observer-based one.
+
+    Returns
+    -------
+    dict
+        ``min`` [-], ``at_hz`` [Hz], ``freqs_hz`` [Hz] and ``sigma_min`` [-] per frequency.
+
+    Raises
+    ------
+    ControlDesignError
+        A continuous design, or ``state_feedback`` with a comfort design.
+
+    Examples
+    --------
+    The one-state loop of :func:`ridecomfort_mj.control.delay.destabilising_delay`
+    (``x⁺ = x + h u``, h = 0.01 s, deadbeat observer L = 1, ``K h = 0.5``):
+
+    >>> import control as ct
+    >>> import numpy as np
+    >>> from ridecomfort_mj.control import lqg, plant, systems
+    >>> h = 0.01
+    >>> B = np.zeros((1, 7))
+    >>> B[0, 0] = h
+    >>> C = np.zeros((12, 1))
+    >>> C[6, 0] = 1.0  # q_seat_cushion
+    >>> sys = ct.ss([[1.0]], B, C, np.zeros((12, 7)), h,
+    ...             inputs=list(plant.CONTROL_INPUTS + plant.DISTURBANCE_INPUTS),
+    ...             outputs=list(plant.ARC_TERMS + plant.MEASUREMENTS + plant.ACCELERATIONS))
+    >>> sub = plant.PassengerSubsystem(sys, {}, np.zeros(3), np.zeros(1), 0.0)
+    >>> K = np.array([[0.5 / h], [0.0], [0.0]])
+    >>> L = np.array([[1.0, 0.0, 0.0]])
+    >>> toy = lqg.LQGDesign(sub, lqg.LQRDesign(K, None, None, None, None, h),
+    ...                     lqg.KalmanDesign(L, None, None, None, None, h),
+    ...                     lqg.NoiseModel(), 1.0, 0.0, 0.0)
+
+    Full-state loop: ``1 + K h / (z − 1) = (z − 0.5) / (z − 1)``, smallest at Nyquist
+    (z = −1, 50 Hz): 1.5 / 2 = 0.75 (the idle actuators contribute 1):
+
+    >>> r = systems.return_difference(toy, state_feedback=True)
+    >>> round(r["min"], 12), round(r["at_hz"], 9)
+    (0.75, 50.0)
+
+    Observer-based: ``1 − K_c P = z (z − 0.5) / ((z − 1)(z + 0.5))``, e.g. at 10 Hz:
+
+    >>> z = np.exp(2j * np.pi * 10.0 * h)
+    >>> r = systems.return_difference(toy, [10.0])
+    >>> bool(np.isclose(r["min"], abs(z * (z - 0.5) / ((z - 1) * (z + 0.5)))))
+    True
     """
     h = _discrete(lqg)
     f = np.logspace(-2, np.log10(0.5 / h), 400) if freqs_hz is None else np.asarray(freqs_hz, float)
