@@ -23,7 +23,18 @@ from ridecomfort_mj.vehicle.tyre import TyreForces
 
 @dataclasses.dataclass(frozen=True)
 class Mode:
-    """One oscillatory mode of the linearised car."""
+    """One oscillatory mode of the linearised car.
+
+    Attributes
+    ----------
+    frequency : float
+        Undamped natural frequency |s| / 2π [Hz].
+    damping_ratio : float
+        −Re(s) / |s| [-].
+    dominant : tuple of str
+        DOF names (:func:`dof_names`) carrying at least 10 % of the largest kinetic-energy
+        share of the mode, at most three, largest first.
+    """
 
     frequency: float  #: undamped natural frequency |s| / 2 pi [Hz]
     damping_ratio: float  #: -Re(s) / |s| [-]
@@ -31,7 +42,29 @@ class Mode:
 
 
 def dof_names(model: mujoco.MjModel) -> list[str]:
-    """A name for every DOF (free joint: x, y, z, roll, pitch, yaw)."""
+    """A name for every DOF (free joint: x, y, z, roll, pitch, yaw).
+
+    Parameters
+    ----------
+    model : mujoco.MjModel
+        Any model.
+
+    Returns
+    -------
+    list of str
+        ``nv`` names: ``<joint>:<axis>`` for free and ball joints, the joint name for
+        hinges and slides.
+
+    Examples
+    --------
+    >>> import mujoco
+    >>> from ridecomfort_mj.vehicle.modes import dof_names
+    >>> m = mujoco.MjModel.from_xml_string(
+    ...     "<mujoco><worldbody><body name='b'><freejoint name='f'/><geom size='.1'/>"
+    ...     "<body><joint name='h'/><geom size='.1'/></body></body></worldbody></mujoco>")
+    >>> dof_names(m)
+    ['f:x', 'f:y', 'f:z', 'f:roll', 'f:pitch', 'f:yaw', 'h']
+    """
     names = []
     for j in range(model.njnt):
         nm = model.joint(j).name
@@ -56,6 +89,37 @@ def natural_frequencies(
     Linearisation by ``mjd_transitionFD`` (discrete, timestep dt) with the tyre callback
     installed; continuous eigenvalues ``s = log(lambda) / dt``. Modes with
     ``f_min <= |s|/2pi <= f_max`` [Hz] and Im(s) > 0 are returned, sorted by frequency.
+
+    Parameters
+    ----------
+    params : VehicleParameters, optional
+        Default Table 13.
+    speed : float
+        Forward speed of the linearisation [m/s].
+    f_min, f_max : float
+        Frequency window [Hz].
+
+    Returns
+    -------
+    list of Mode
+        Sorted by frequency.
+
+    Examples
+    --------
+    Table 13's car: the bounce mode lies between the front ride frequency with the tyre in
+    series (Eq. 68 with k k_t / (k + k_t), 1.077 Hz) and Table 13's rear ride frequency
+    (1.167 Hz); the lowest wheel hop between Table 13's 10.5 Hz (Eq. 67, tyre alone) and
+    the tyre and spring in parallel (10.92 Hz front):
+
+    >>> from ridecomfort_mj.vehicle import modes
+    >>> found = modes.natural_frequencies()
+    >>> e = modes.expected_frequencies()
+    >>> bounce = next(m for m in found if m.dominant[0] == "chassis_free:z")
+    >>> bool(e["ride_front_series_tyre"] < bounce.frequency < e["ride_rear_table13"])
+    True
+    >>> hop = min(m.frequency for m in found if m.dominant[0].startswith("susp_"))
+    >>> bool(e["wheel_hop_table13"] < hop < e["wheel_hop_front_with_spring"])
+    True
     """
     p = VehicleParameters() if params is None else params
     m = load_model(p, scene=False)
@@ -89,7 +153,32 @@ def natural_frequencies(
 def expected_frequencies(params: VehicleParameters | None = None) -> dict[str, float]:
     """Table 13's design frequencies and their corrections for the coupling the design
     formulas (Eq. 67-68) leave out [Hz]: the ride mode sees spring and tyre in series,
-    the wheel hop sees spring and tyre in parallel."""
+    the wheel hop sees spring and tyre in parallel.
+
+    Parameters
+    ----------
+    params : VehicleParameters, optional
+        Default Table 13.
+
+    Returns
+    -------
+    dict of str to float
+        ``ride_front_table13``, ``ride_rear_table13``, ``wheel_hop_table13`` and per axle
+        ``ride_<axle>_series_tyre``, ``wheel_hop_<axle>_with_spring`` [Hz].
+
+    Examples
+    --------
+    Springs in series lower the ride frequency, in parallel they raise the wheel hop:
+    sqrt(k k_t / (k + k_t) / m_sf) / 2π = 1.0774 Hz < 1.1205 Hz and
+    sqrt((k_t + k_f) / m_t) / 2π = 10.920 Hz > 10.5 Hz:
+
+    >>> from ridecomfort_mj.vehicle.modes import expected_frequencies
+    >>> e = expected_frequencies()
+    >>> round(e["ride_front_series_tyre"], 4), e["ride_front_table13"]
+    (1.0774, 1.120485)
+    >>> round(e["wheel_hop_front_with_spring"], 3), e["wheel_hop_table13"]
+    (10.92, 10.5)
+    """
     p = VehicleParameters() if params is None else params
     kt = p.tyre_stiffness
     out = {
