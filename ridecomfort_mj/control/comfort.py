@@ -46,7 +46,38 @@ vertical r.m.s."; ISO 2631-1 gives no head weighting, Wk is our choice)."""
 
 def weighting_system(name: str, variant: str = "iso") -> ct.StateSpace:
     """The continuous weighting W(s) (:meth:`Weighting.analog_sections`) as one state space
-    (input acceleration [m/s²], output weighted acceleration [m/s²])."""
+    (input acceleration [m/s²], output weighted acceleration [m/s²]).
+
+    Parameters
+    ----------
+    name : str
+        Weighting name (``"Wk"``, ``"Wd"``, ...).
+    variant : str
+        Parameter set of :mod:`ridecomfort_mj.metrics.weighting`.
+
+    Returns
+    -------
+    control.StateSpace
+        Continuous, balanced; two states per analog section.
+
+    Raises
+    ------
+    ParameterError
+        An unknown weighting or variant.
+
+    Examples
+    --------
+    Wk (four second-order sections) meets ISO 2631-1:1997 Table 3: 0.482 at 1 Hz and 1.039
+    at 5 Hz:
+
+    >>> import numpy as np
+    >>> from ridecomfort_mj.control.comfort import weighting_system
+    >>> wk = weighting_system("Wk")
+    >>> wk.nstates
+    8
+    >>> [round(float(abs(wk(2j * np.pi * f))), 3) for f in (1.0, 5.0)]
+    [0.482, 1.039]
+    """
     w = wt.get_weighting(name, variant)
     sys = None
     for b, a in w.analog_sections():  # a cascade of second-order sections ...
@@ -96,11 +127,56 @@ class ComfortFilter:
 def comfort_filter(sub: PassengerSubsystem, weights: Mapping[str, float]) -> ComfortFilter:
     """The filters for `weights` (channel → ρ [s⁴/m²], channels of :data:`COMFORT_CHANNELS`).
 
+    Parameters
+    ----------
+    sub : PassengerSubsystem
+        A discrete subsystem (its acceleration outputs are read).
+    weights : mapping of str to float
+        ρ_c per channel [s⁴/m²], >= 0; channels with 0 are left out.
+
+    Returns
+    -------
+    ComfortFilter
+        The zero-order-hold filters at the subsystem's dt.
+
     Raises
     ------
     ControlDesignError
         Unknown channel, negative or non-finite weight, no positive weight, or a
         continuous subsystem (the comfort design is discrete).
+
+    Examples
+    --------
+    A one-state stand-in for the passenger subsystem (h = 1 ms) whose ``acc_cushion_z``
+    output is the first force divided by 100 kg:
+
+    >>> import control as ct
+    >>> import numpy as np
+    >>> from ridecomfort_mj.control import comfort, plant
+    >>> h = 0.001
+    >>> D = np.zeros((12, 7))
+    >>> D[10, 0] = 0.01  # acc_cushion_z [m/s^2] per N of F_cH
+    >>> sys = ct.ss([[0.5]], np.zeros((1, 7)), np.zeros((12, 1)), D, h,
+    ...             inputs=list(plant.CONTROL_INPUTS + plant.DISTURBANCE_INPUTS),
+    ...             outputs=list(plant.ARC_TERMS + plant.MEASUREMENTS + plant.ACCELERATIONS))
+    >>> sub = plant.PassengerSubsystem(sys, {}, np.zeros(3), np.zeros(1), 0.0)
+
+    The discrete Wk keeps the band-limiting high pass (no DC gain) and 1.039 at 5 Hz
+    (ISO 2631-1 Table 3; the zero-order hold at 1 ms changes it by < 0.001):
+
+    >>> cf = comfort.comfort_filter(sub, {"seat_z": 0.1, "head_z": 0.0})
+    >>> cf.channels, cf.nstates
+    (('seat_z',), 8)
+    >>> def gain(z):
+    ...     return float(abs((cf.C @ np.linalg.solve(z * np.eye(8) - cf.A, cf.B) + cf.D)[0, 0]))
+    >>> round(gain(1.0), 9), round(gain(np.exp(2j * np.pi * 5.0 * h)), 3)
+    (0.0, 1.039)
+    >>> float(cf.Da[0, 0])
+    0.01
+    >>> comfort.comfort_filter(sub, {"seat_y": 1.0})
+    Traceback (most recent call last):
+    ...
+    ridecomfort_mj.errors.ControlDesignError: unknown comfort channel(s) ['seat_y']; ...
     """
     unknown = [c for c in weights if c not in COMFORT_CHANNELS]
     if unknown:
@@ -144,7 +220,55 @@ def augmented_problem(A, Bu, Q, R, cf: ComfortFilter, scale: float):
     """Augmented LQR problem on [x; x_f]: (A_aug, B_aug, Q_aug, R_aug, N_aug), the weights
     times `scale` (h for discrete designs, as :func:`ridecomfort_mj.control.design`).
 
-    ``z = C x_f + D (Ca x + Da u) = Cz [x; x_f] + Dz u``; cost ``Σ_c ρ_c z_c²``."""
+    ``z = C x_f + D (Ca x + Da u) = Cz [x; x_f] + Dz u``; cost ``Σ_c ρ_c z_c²``.
+
+    Parameters
+    ----------
+    A : ndarray (n, n)
+        Plant state matrix (discrete).
+    Bu : ndarray (n, m)
+        Columns of the actuators used.
+    Q : ndarray (n, n)
+        ARC state weight [1/m², 1/rad²].
+    R : ndarray (m, m)
+        Control weight [1/N²].
+    cf : ComfortFilter
+        The filters (its ``Da`` restricted to the same actuators as `Bu`).
+    scale : float
+        Factor on all weights [s] (h for discrete designs).
+
+    Returns
+    -------
+    tuple of ndarray
+        ``(A_aug, B_aug, Q_aug, R_aug, N_aug)`` on [x; x_f]; Q_aug, R_aug symmetrized.
+
+    Examples
+    --------
+    A one-state stand-in for the passenger subsystem (h = 1 ms) whose ``acc_cushion_z``
+    output is the first force divided by 100 kg:
+
+    >>> import control as ct
+    >>> import numpy as np
+    >>> from ridecomfort_mj.control import comfort, plant
+    >>> h = 0.001
+    >>> D = np.zeros((12, 7))
+    >>> D[10, 0] = 0.01  # acc_cushion_z [m/s^2] per N of F_cH
+    >>> sys = ct.ss([[0.5]], np.zeros((1, 7)), np.zeros((12, 1)), D, h,
+    ...             inputs=list(plant.CONTROL_INPUTS + plant.DISTURBANCE_INPUTS),
+    ...             outputs=list(plant.ARC_TERMS + plant.MEASUREMENTS + plant.ACCELERATIONS))
+    >>> sub = plant.PassengerSubsystem(sys, {}, np.zeros(3), np.zeros(1), 0.0)
+
+    The filter's direct feed-through adds ``ρ (D Da)²`` to each R entry it touches: here
+    ρ = 0.1 s⁴/m², D Da = W(∞) · 0.01 = 0 (Wk rolls off), so R is unchanged:
+
+    >>> cf = comfort.comfort_filter(sub, {"seat_z": 0.1})
+    >>> Aa, Ba, Qa, Ra, Na = comfort.augmented_problem(
+    ...     sub.A, sub.B_control, np.eye(1), 1e-4 * np.eye(3), cf, h)
+    >>> Aa.shape, Ba.shape, Na.shape
+    ((9, 9), (9, 3), (9, 3))
+    >>> bool(np.allclose(Ra, 1e-4 * h * np.eye(3) + 0.1 * h * np.outer(cf.D @ cf.Da, cf.D @ cf.Da)))
+    True
+    """
     n, nf = A.shape[0], cf.nstates
     Aa = np.block([[A, np.zeros((n, nf))], [cf.B @ cf.Ca, cf.A]])
     Ba = np.vstack([Bu, cf.B @ cf.Da])
