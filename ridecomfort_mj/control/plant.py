@@ -42,7 +42,20 @@ mass (the seat surface) and the head."""
 
 
 def passenger_state_names() -> list[str]:
-    """The 50 passenger-subsystem states: ``q:<joint>`` then ``v:<joint>``, 25 DOF each."""
+    """The 50 passenger-subsystem states: ``q:<joint>`` then ``v:<joint>``, 25 DOF each.
+
+    Returns
+    -------
+    list of str
+        Positions [m, rad] first, then the velocities [m/s, rad/s] of the same joints.
+
+    Examples
+    --------
+    >>> from ridecomfort_mj.control.plant import passenger_state_names
+    >>> names = passenger_state_names()
+    >>> len(names), names[0], names[25]
+    (50, 'q:seat_cushion', 'v:seat_cushion')
+    """
     j = psg.passenger_dof_joints()
     return [f"q:{n}" for n in j] + [f"v:{n}" for n in j]
 
@@ -141,6 +154,20 @@ def passenger_subsystem(
     kind : {"discrete", "continuous"}
         Discrete at the model timestep (differences of ``mj_step``) or continuous
         (differences of ``mj_forward``).
+    eps : float
+        Finite-difference step of the linearization (:data:`ridecomfort_mj.linearize.FD_EPS`).
+
+    Returns
+    -------
+    PassengerSubsystem
+        The 50-state subsystem with inputs (forces [N], seat-track accelerations [m/s²,
+        rad/s²], pitch angle [rad]) and outputs (ARC deflections, measurements,
+        accelerations), named.
+
+    Raises
+    ------
+    ControlDesignError
+        An unknown `kind`, or a model without equilibrium.
     """
     if kind not in ("discrete", "continuous"):
         raise ControlDesignError(f"kind must be 'discrete' or 'continuous', got {kind!r}")
@@ -221,6 +248,40 @@ class Plant:
     positive velocity is work done on the passenger-seat system).
     For the one-way mode use :func:`one_way_plant`; a car+passenger scene supplies its own.
     ``step`` defaults to :func:`mujoco.mj_step`.
+
+    Attributes
+    ----------
+    model : mujoco.MjModel
+        The model stepped.
+    reset : callable
+        ``reset() -> MjData`` at the initial state (time ``t0`` [s]).
+    actuator_ids : ndarray (3,)
+        Actuator ids of F_cH, F_cL, F_cT.
+    measurement_adr : ndarray (3,)
+        Sensordata addresses of the three measurements [m].
+    set_inputs : callable
+        ``set_inputs(data, k)`` writes step k's disturbance inputs.
+    n_steps : int
+        Number of steps of the run.
+    signals : callable
+        ``signals(sensordata, qpos, qvel) -> dict`` of named signals (SI units).
+    q0 : dict
+        Static deflections [m, rad] of the six ARC terms.
+    actuator_velocity : callable or None
+        ``(sensordata, qpos, qvel, h) -> (n, 3)`` actuator velocities [m/s].
+    force_adr : ndarray (3,) or None
+        Sensordata addresses of the actuator force sensors [N].
+    disturbance : callable or None
+        ``disturbance(data, k) -> (4,)`` measured a_U_s [m/s²], a_W_s [m/s²],
+        alpha_p [rad/s²], theta_p [rad].
+    t0 : float
+        Start time [s].
+    step : callable
+        ``step(model, data)`` one timestep.
+    name : str
+        Label.
+    input_ctrl, disturbance_reads : optional
+        Tables for the native closed loop (see the field comment).
     """
 
     model: mujoco.MjModel
@@ -251,7 +312,37 @@ def seat_track_accelerations(
     inp: psg.SeatTrackInput, dt: float, n: int
 ) -> tuple[np.ndarray, np.ndarray]:
     """Drive ctrl per step (n, 3) [U_s, W_s, ω_p accelerations] and the initial velocity,
-    as :func:`ridecomfort_mj.passenger.drive` builds them (a_k = (v_{k+1} - v_k)/dt)."""
+    as :func:`ridecomfort_mj.passenger.drive` builds them (a_k = (v_{k+1} - v_k)/dt).
+
+    Parameters
+    ----------
+    inp : SeatTrackInput
+        Seat-track velocities [m/s, m/s, rad/s] on their time axis [s].
+    dt : float
+        Timestep [s].
+    n : int
+        Number of steps.
+
+    Returns
+    -------
+    acc : ndarray (n, 3)
+        Accelerations of U_s [m/s²], W_s [m/s²], ω_p [rad/s²] per step.
+    v0 : ndarray (3,)
+        Initial velocities [m/s, m/s, rad/s] in the same order.
+
+    Examples
+    --------
+    Velocities growing linearly in time have a constant acceleration, their slope:
+
+    >>> import numpy as np
+    >>> from ridecomfort_mj import passenger as psg
+    >>> from ridecomfort_mj.control.plant import seat_track_accelerations
+    >>> t = np.linspace(0.0, 1.0, 11)
+    >>> inp = psg.SeatTrackInput(t, W_s=0.3 * t, U_s=20.0 + 2.0 * t, omega_p=np.zeros(11))
+    >>> acc, v0 = seat_track_accelerations(inp, 0.001, 5)
+    >>> acc.round(9)[0], v0
+    (array([2. , 0.3, 0. ]), array([20.,  0.,  0.]))
+    """
     t_next = inp.t[0] + dt * np.arange(n + 1)
     acc = np.empty((n, 3))
     v0 = np.empty(3)
@@ -263,7 +354,26 @@ def seat_track_accelerations(
 
 
 def one_way_plant(pm: psg.PassengerModel, inp: psg.SeatTrackInput) -> Plant:
-    """The passenger-only model driven by recorded seat-track velocities (one-way mode)."""
+    """The passenger-only model driven by recorded seat-track velocities (one-way mode).
+
+    Parameters
+    ----------
+    pm : PassengerModel
+        Loaded at equilibrium.
+    inp : SeatTrackInput
+        Seat-track velocities [m/s, m/s, rad/s] over time [s]; the run spans it.
+
+    Returns
+    -------
+    Plant
+        Steps ``round((t_end - t_0) / dt)``; disturbances measured from the drive ctrl
+        and the seat-track pitch angle.
+
+    Raises
+    ------
+    ParameterError
+        An input shorter than one timestep.
+    """
     m = pm.model
     dt = m.opt.timestep
     n = round((inp.t[-1] - inp.t[0]) / dt)
