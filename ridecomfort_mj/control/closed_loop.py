@@ -52,6 +52,25 @@ class Compensator:
     states, driven by the estimated acceleration: ``x_f⁺ = A_f x_f + B_f (C_a x̂ + D_a u)``
     (plus ``D_w w`` with the seat-track-input observer); ``x̂`` then is ``[x̂; x_f]``.
     ``n_plant``: the number of passenger states at the front of x̂.
+
+    Attributes
+    ----------
+    K : ndarray (3, n_c)
+        Feedback gain [N per unit of x̂].
+    Phi : ndarray (n_c, n_c)
+        Estimate transition (without the feedback).
+    Gamma_u : ndarray (n_c, 3)
+        Force input [per N].
+    Gamma_y : ndarray (n_c, 3)
+        Measurement input [per m].
+    y_eq : ndarray (3,)
+        Measurements at equilibrium [m].
+    h : float
+        Sample time [s].
+    Gamma_w : ndarray (n_c, 4) or None
+        Measured seat-track disturbances (``seat-track-input`` observer).
+    n_plant : int
+        Passenger states at the front of x̂.
     """
 
     K: np.ndarray
@@ -70,7 +89,58 @@ class Compensator:
 
 
 def compensator(lqg: LQGDesign, h: float) -> Compensator:
-    """The sampled compensator of a design (see :class:`Compensator`)."""
+    """The sampled compensator of a design (see :class:`Compensator`).
+
+    Parameters
+    ----------
+    lqg : LQGDesign
+        Discrete (run at its own dt) or continuous (sampled at `h`).
+    h : float
+        Sample time [s].
+
+    Returns
+    -------
+    Compensator
+        The observer-based controller at `h`.
+
+    Raises
+    ------
+    ControlDesignError
+        A discrete design asked to run at another step.
+
+    Examples
+    --------
+    A one-state loop (``x⁺ = x + h u``, h = 0.01 s, measured directly and seen as the
+    first ARC deflection; observer gain L = 1, ``K h = 0.5``):
+
+    >>> import control as ct
+    >>> import numpy as np
+    >>> from ridecomfort_mj.control import closed_loop, lqg, plant
+    >>> h = 0.01
+    >>> B = np.zeros((1, 7))
+    >>> B[0, 0] = h
+    >>> C = np.zeros((12, 1))
+    >>> C[0, 0] = C[6, 0] = 1.0  # first ARC term and q_seat_cushion
+    >>> sys = ct.ss([[1.0]], B, C, np.zeros((12, 7)), h,
+    ...             inputs=list(plant.CONTROL_INPUTS + plant.DISTURBANCE_INPUTS),
+    ...             outputs=list(plant.ARC_TERMS + plant.MEASUREMENTS + plant.ACCELERATIONS))
+    >>> sub = plant.PassengerSubsystem(sys, {}, np.zeros(3), np.zeros(1), 0.0)
+    >>> K = np.array([[0.5 / h], [0.0], [0.0]])
+    >>> L = np.array([[1.0, 0.0, 0.0]])
+    >>> toy = lqg.LQGDesign(sub, lqg.LQRDesign(K, None, None, None, None, h),
+    ...                     lqg.KalmanDesign(L, None, None, None, None, h),
+    ...                     lqg.NoiseModel(), 1.0, 0.0, 0.0)
+
+    The Kalman prediction form: Φ = A − L C = 0 (deadbeat), Γ_u = B, Γ_y = L:
+
+    >>> c = closed_loop.compensator(toy, h)
+    >>> c.Phi, c.Gamma_u[0, 0], c.nstates
+    (array([[0.]]), np.float64(0.01), 1)
+    >>> closed_loop.compensator(toy, 0.001)
+    Traceback (most recent call last):
+    ...
+    ridecomfort_mj.errors.ControlDesignError: discrete design at dt = 0.01 s cannot run at h = ...
+    """
     sub, K, L = lqg.subsystem, lqg.lqr.K, lqg.kalman.L
     A, B, C = sub.A, sub.B_control, sub.C_measure
     n = A.shape[0]
@@ -133,6 +203,31 @@ def zoh_subsystem(sub: PassengerSubsystem, h: float) -> PassengerSubsystem:
     -------
     PassengerSubsystem
         The same states, inputs and outputs, ``dt`` = h.
+
+    Raises
+    ------
+    ControlDesignError
+        A discrete `sub`.
+    ParameterError
+        `h` not a positive number.
+
+    Examples
+    --------
+    The zero-order hold of ``ẋ = u`` is exactly ``x⁺ = x + h u``:
+
+    >>> import control as ct
+    >>> import numpy as np
+    >>> from ridecomfort_mj.control import closed_loop, plant
+    >>> B = np.zeros((1, 7))
+    >>> B[0, 0] = 1.0
+    >>> sys = ct.ss([[0.0]], B, np.zeros((12, 1)), np.zeros((12, 7)), 0,
+    ...             inputs=list(plant.CONTROL_INPUTS + plant.DISTURBANCE_INPUTS),
+    ...             outputs=list(plant.ARC_TERMS + plant.MEASUREMENTS + plant.ACCELERATIONS),
+    ...             name="passenger_continuous")
+    >>> sub = plant.PassengerSubsystem(sys, {}, np.zeros(3), np.zeros(1), 0.0)
+    >>> d = closed_loop.zoh_subsystem(sub, 0.01)
+    >>> d.dt, d.A, float(d.B_control[0, 0]), d.sys.name
+    (0.01, array([[1.]]), 0.01, 'passenger_zoh')
     """
     if sub.dt:
         raise ControlDesignError("zoh_subsystem needs a continuous subsystem (kind='continuous')")
@@ -156,7 +251,25 @@ def zoh_subsystem(sub: PassengerSubsystem, h: float) -> PassengerSubsystem:
 def at_timestep(pm: psg.PassengerModel, h: float) -> psg.PassengerModel:
     """The same passenger (same equilibrium, same parameters) with model timestep `h` [s]:
     the plant of an ETD closed loop at h (``one_way_plant(at_timestep(pm, h), inp)``). Its
-    RK4 stability limit is not checked: only the ETD stepper may run it beyond that."""
+    RK4 stability limit is not checked: only the ETD stepper may run it beyond that.
+
+    Parameters
+    ----------
+    pm : PassengerModel
+        The passenger model.
+    h : float
+        New timestep [s], > 0.
+
+    Returns
+    -------
+    PassengerModel
+        A copy with its own MjModel; `pm` is unchanged.
+
+    Raises
+    ------
+    ParameterError
+        `h` not a positive number.
+    """
     if not (np.isfinite(h) and h > 0):
         raise ParameterError(f"timestep must be a positive number of seconds, got {h}")
     m = copy.deepcopy(pm.model)
@@ -169,7 +282,23 @@ def etd_design(pm: psg.PassengerModel, h: float, **design_kwargs) -> LQGDesign:
     passenger subsystem linearized in continuous time and sampled at the ETD step `h` [s]
     with a zero-order hold (:func:`zoh_subsystem`): the LQR and the Kalman observer run at
     the ETD step's sample rate. Use it with ``run_closed_loop(..., stepper="etd")`` on a
-    plant whose model timestep is `h` (:func:`at_timestep`)."""
+    plant whose model timestep is `h` (:func:`at_timestep`).
+
+    Parameters
+    ----------
+    pm : PassengerModel
+        Loaded at equilibrium.
+    h : float
+        ETD step [s], > 0.
+    **design_kwargs
+        Keywords of :func:`ridecomfort_mj.control.design` (not ``kind`` or
+        ``subsystem``).
+
+    Returns
+    -------
+    LQGDesign
+        A discrete design with ``dt`` = h.
+    """
     sub = zoh_subsystem(passenger_subsystem(pm, "continuous"), h)
     return lqg_design(pm, "discrete", subsystem=sub, **design_kwargs)
 
@@ -202,6 +331,36 @@ class ClosedLoopRun:
     actuator (``actuator_force · actuator_velocity``: positive when the actuator does
     work on the passenger-seat system). ``x_hat`` (n, 50) the observer estimate (None
     passive). ``signals`` from :attr:`Plant.signals`. ``wall_time`` [s].
+
+    Attributes
+    ----------
+    t : ndarray (n,)
+        Time of each step [s].
+    signals : dict
+        Named signals (SI units), including the six ARC deflections [m, rad].
+    force_cmd, force : ndarray (n, 3)
+        Commanded and applied actuator forces [N].
+    power : ndarray (n, 3)
+        Actuator power [W].
+    x_hat, x_true : ndarray (n, 50) or None
+        Observer estimate and true passenger state (if recorded) [m, rad, m/s, rad/s].
+    qpos, qvel : ndarray
+        Recorded positions and velocities of the model.
+    wall_time : float
+        Wall-clock time of the run [s].
+    q0 : dict
+        Static deflections [m, rad] for the ARC.
+
+    Examples
+    --------
+    1000 steps of 1 ms are 1 s of simulated time:
+
+    >>> import numpy as np
+    >>> from ridecomfort_mj.control.closed_loop import ClosedLoopRun
+    >>> run = ClosedLoopRun(1e-3 * np.arange(1000), {}, None, None, None, None, None,
+    ...                     None, None, wall_time=0.5, q0={})
+    >>> run.duration, run.real_time_factor
+    (1.0, 2.0)
     """
 
     t: np.ndarray
@@ -227,11 +386,33 @@ class ClosedLoopRun:
         return self.duration / self.wall_time
 
     def arc_running(self, weights=arc_mod.EQ84_WEIGHTS):
-        """Running ARC(t) [s] (Eq. 81/84)."""
+        """Running ARC(t) [s] (Eq. 81/84).
+
+        Parameters
+        ----------
+        weights : mapping of str to float
+            w_i per ARC term [-] (default Eq. 84).
+
+        Returns
+        -------
+        tuple of ndarray
+            As :func:`ridecomfort_mj.metrics.arc.arc_running`: time [s] and ARC(t) [s].
+        """
         return arc_mod.arc_running(self.t, self.signals, self.q0, weights)
 
     def arc(self, weights=arc_mod.EQ84_WEIGHTS) -> float:
-        """Total ARC of the run [s] (Eq. 84 by default)."""
+        """Total ARC of the run [s] (Eq. 84 by default).
+
+        Parameters
+        ----------
+        weights : mapping of str to float
+            w_i per ARC term [-].
+
+        Returns
+        -------
+        float
+            ARC [s].
+        """
         return arc_mod.arc_total(self.t, self.signals, self.q0, weights)
 
 
@@ -271,7 +452,10 @@ def run_closed_loop(
 
     Parameters
     ----------
+    plant : Plant
+        The nonlinear model to step (e.g. :func:`ridecomfort_mj.control.one_way_plant`).
     controller : LQGDesign, Compensator or None
+        The controller; None is the passive seat.
     actuators : Actuators
         Delay, lag, limits, push-only.
     x_hat0 : (50,) array, optional
@@ -301,6 +485,26 @@ def run_closed_loop(
         (:func:`at_timestep`) and the controller at h (:func:`etd_design`, or a continuous
         design). Native: the passenger's C ETD loop with the same ``mjcb_control``
         filter, called once per step (bit-identical to the Python loop).
+    x_eq : (50,) array, optional
+        Equilibrium passenger state for `state_feedback` / `record_state` [m, rad, m/s,
+        rad/s].
+
+    Returns
+    -------
+    ClosedLoopRun
+        Signals, forces [N], power [W] and (optionally) the states of every step.
+
+    Raises
+    ------
+    ParameterError
+        An unknown `stepper`.
+    ControlDesignError
+        ``stepper="etd"`` on a plant with its own step function, a discrete controller at
+        another timestep, `x_hat0` of the wrong shape, ``state_feedback`` with a comfort
+        design, measured disturbances the plant does not provide, or ``native=True``
+        where the native loop does not apply.
+    DivergenceError
+        A MuJoCo warning, a non-finite state at the end, or a runaway of the passenger.
     """
     if stepper not in STEPPERS:
         raise ParameterError(f"stepper must be one of {', '.join(STEPPERS)}, got {stepper!r}")
@@ -681,6 +885,54 @@ def observer_convergence(
     exceeds `threshold` (default 2 %) of its own initial-error peak
     (``convergence_s``), and the same for each of `thresholds` (``convergence_by_threshold``,
     keys "2%", "10%").
+
+    Parameters
+    ----------
+    lqg : LQGDesign
+        The design (continuous ones are sampled at 1 ms).
+    x0 : ndarray (n,)
+        Initial true state (units of the subsystem's states).
+    duration : float
+        Simulated time [s].
+    threshold : float
+        Fraction of the initial-error peak [-] for ``convergence_s``.
+    thresholds : tuple of float
+        Further fractions [-].
+
+    Returns
+    -------
+    dict
+        ``t`` [s], ``error``/``estimate``/``true`` (n, 6) [m, rad], ``terms``,
+        ``convergence_s`` [s], ``threshold``, ``convergence_by_threshold`` [s].
+
+    Examples
+    --------
+    A one-state loop (``x⁺ = x + h u``, h = 0.01 s, measured directly and seen as the
+    first ARC deflection; observer gain L = 1, ``K h = 0.5``):
+
+    >>> import control as ct
+    >>> import numpy as np
+    >>> from ridecomfort_mj.control import closed_loop, lqg, plant
+    >>> h = 0.01
+    >>> B = np.zeros((1, 7))
+    >>> B[0, 0] = h
+    >>> C = np.zeros((12, 1))
+    >>> C[0, 0] = C[6, 0] = 1.0  # first ARC term and q_seat_cushion
+    >>> sys = ct.ss([[1.0]], B, C, np.zeros((12, 7)), h,
+    ...             inputs=list(plant.CONTROL_INPUTS + plant.DISTURBANCE_INPUTS),
+    ...             outputs=list(plant.ARC_TERMS + plant.MEASUREMENTS + plant.ACCELERATIONS))
+    >>> sub = plant.PassengerSubsystem(sys, {}, np.zeros(3), np.zeros(1), 0.0)
+    >>> K = np.array([[0.5 / h], [0.0], [0.0]])
+    >>> L = np.array([[1.0, 0.0, 0.0]])
+    >>> toy = lqg.LQGDesign(sub, lqg.LQRDesign(K, None, None, None, None, h),
+    ...                     lqg.KalmanDesign(L, None, None, None, None, h),
+    ...                     lqg.NoiseModel(), 1.0, 0.0, 0.0)
+
+    A deadbeat observer (A − L C = 0) has the state after one sample, 0.01 s:
+
+    >>> r = closed_loop.observer_convergence(toy, np.array([0.01]), duration=0.1)
+    >>> r["convergence_s"], r["convergence_by_threshold"]
+    (0.01, {'2%': 0.01, '10%': 0.01})
     """
     sub = lqg.subsystem
     comp = compensator(lqg, sub.dt if sub.dt else 1e-3)
@@ -743,7 +995,19 @@ DIRECTIONS = ("axial", "shear", "rotary")
 
 
 def comfort_readings(run: ClosedLoopRun) -> dict:
-    """The :data:`COMFORT_READINGS` of a run (whole record; needs >= 1 s)."""
+    """The :data:`COMFORT_READINGS` of a run (whole record; needs >= 1 s).
+
+    Parameters
+    ----------
+    run : ClosedLoopRun
+        Its signals must hold ``acc_cushion_x``, ``acc_cushion_z`` and ``acc_head_z``
+        [m/s²] at a uniform step.
+
+    Returns
+    -------
+    dict
+        One number per :data:`COMFORT_READINGS` key, in the units listed there.
+    """
     sig = run.signals
     t = run.t
     fs = 1.0 / float(t[1] - t[0])
@@ -778,7 +1042,22 @@ def summarize(
     peak and r.m.s. |force| [N] and power [W] (``total``: of the summed power), mean
     power; the six ARC energies; and (``comfort``) every standard's reading passive and
     active (``<key>_passive``, ``<key>_active`` for each :data:`COMFORT_READINGS` key,
-    ``comfort_change_pct``: (active − passive)/passive, positive = worse)."""
+    ``comfort_change_pct``: (active − passive)/passive, positive = worse).
+
+    Parameters
+    ----------
+    active, passive : ClosedLoopRun
+        Runs on the same input.
+    t_early : float
+        Early window [s].
+    comfort : bool
+        Add the standards' readings (needs runs of >= 1 s).
+
+    Returns
+    -------
+    dict
+        As above; units in the key names and in ``comfort_units``.
+    """
     a_p, a_a = passive.arc(), active.arc()
 
     def per(arr, f):
@@ -827,6 +1106,17 @@ def summarize(
 
 
 def arc_terms(run: ClosedLoopRun) -> dict:
-    """Weighted energies w_i E*_i of the six ARC terms [s] (Fig. 43)."""
+    """Weighted energies w_i E*_i of the six ARC terms [s] (Fig. 43).
+
+    Parameters
+    ----------
+    run : ClosedLoopRun
+        A run with the six ARC deflections in its signals.
+
+    Returns
+    -------
+    dict of str to float
+        Term name to weighted energy [s] (Eq. 84 weights).
+    """
     e = arc_mod.energies(run.t, run.signals, run.q0, names=ARC_TERMS)
     return {k: float(arc_mod.EQ84_WEIGHTS[k] * e[k]) for k in ARC_TERMS}
