@@ -37,6 +37,61 @@ class SceneLoop:
     acceleration sensor ``angacc_chassis`` turned into the chassis frame gives α_p; θ_p
     is the chassis pitch (nose down positive) from its free-joint quaternion, relative to
     the first call.
+
+    Parameters
+    ----------
+    model : mujoco.MjModel
+        The scene model (its timestep is the compensator's sample time).
+    controller : LQGDesign or Compensator
+        The controller (a discrete design must have dt = the model timestep).
+    prefix : str
+        Name prefix of the passenger's actuators and sensors in the scene.
+    actuators : Actuators
+        Actuator dynamics between command and applied force.
+    chassis_joint : str
+        The car's free joint (measured disturbances only).
+    gravity : float, optional
+        |g| [m/s²] added back to the accelerometer (default: the model's).
+
+    Attributes
+    ----------
+    force_cmd, force : list of ndarray (3,)
+        Commanded and applied forces of every call [N].
+    x_hat : list of ndarray
+        The estimate used at every call.
+
+    Examples
+    --------
+    A slide joint stands in for the seat (three motors, three position sensors) with a
+    one-state compensator (``Φ = 0``, ``Γ_y = [1, 0, 0]``, ``K = 50 N/m``, h = 0.01 s):
+    the first call stores y_eq and commands 0; after the measurement moves by 0.02 m the
+    estimate is 0.02 m and the hip force −K x̂ = −1 N:
+
+    >>> import mujoco
+    >>> import numpy as np
+    >>> from ridecomfort_mj.control import closed_loop, scene_loop
+    >>> xml = (
+    ...     "<mujoco><option timestep='0.01'/><worldbody><body><joint name='x' type='slide'/>"
+    ...     "<geom size='.1' mass='1'/></body></worldbody><actuator>"
+    ...     + "".join(f"<motor name='passenger_{a}' joint='x'/>" for a in ("F_cH", "F_cL", "F_cT"))
+    ...     + "</actuator><sensor>"
+    ...     + "".join(f"<jointpos name='passenger_{s}' joint='x'/>" for s in (
+    ...         "q_seat_cushion", "length_backrest_lumbar", "length_backrest_thorax"))
+    ...     + "</sensor></mujoco>")
+    >>> m = mujoco.MjModel.from_xml_string(xml)
+    >>> d = mujoco.MjData(m)
+    >>> comp = closed_loop.Compensator(
+    ...     K=np.array([[50.0], [0.0], [0.0]]), Phi=np.zeros((1, 1)),
+    ...     Gamma_u=np.array([[0.01, 0.0, 0.0]]), Gamma_y=np.array([[1.0, 0.0, 0.0]]),
+    ...     y_eq=np.zeros(3), h=0.01, n_plant=1)
+    >>> loop = scene_loop.SceneLoop(m, comp)
+    >>> mujoco.mj_forward(m, d)
+    >>> loop(0.0, d)
+    >>> d.qpos[0] = 0.02
+    >>> mujoco.mj_forward(m, d)
+    >>> loop(0.01, d)
+    >>> loop.x_hat[-1], d.ctrl
+    (array([0.02]), array([-1., -0., -0.]))
     """
 
     def __init__(
@@ -144,6 +199,33 @@ def run_scene_closed_loop(
     active seat (``controller=None``: passive). Returns ``(SceneRun, SceneLoop | None)``;
     the run's passenger signals give the ARC (``metrics.arc.arc_total(run.t,
     run.passenger, sc.pm.q0)``), the loop holds the commanded and applied forces.
+
+    Parameters
+    ----------
+    sc : Scene
+        The ride scene.
+    road : RoadProfile
+        Road under the car.
+    controller : LQGDesign, Compensator or None
+        The active seat's controller; None is passive.
+    speed : float
+        Forward speed [m/s].
+    duration : float
+        Simulated time [s].
+    actuators : Actuators
+        Actuator dynamics.
+    **kw
+        Further keywords of :func:`ridecomfort_mj.scene.run_scene`.
+
+    Returns
+    -------
+    tuple
+        ``(SceneRun, SceneLoop or None)``.
+
+    Raises
+    ------
+    DivergenceError
+        Non-finite actuator forces (or a divergence detected by the scene run).
     """
     loop = None if controller is None else SceneLoop(sc.model, controller, actuators=actuators)
     run = scene_mod.run_scene(sc, road, speed=speed, duration=duration, on_step=loop, **kw)
@@ -164,6 +246,23 @@ def scene_run_as_closed_loop(
     each actuator is the rate of its length from the recorded seat-compliance signals
     (cushion: length = -compression; backrest: length = rest - compression), by central
     differences, as :func:`one_way_plant` does for the tendons.
+
+    Parameters
+    ----------
+    run : SceneRun
+        A scene run (``t`` [s], ``passenger`` signals, ``car`` records).
+    loop : SceneLoop or None
+        Its loop (None: passive run, zero forces).
+    q0 : dict
+        Static deflections [m, rad] for the ARC.
+    wall_time : float
+        Wall-clock time of the run [s].
+
+    Returns
+    -------
+    ClosedLoopRun
+        Forces [N], power [W] (applied force times the actuator's length rate) and the
+        passenger signals; no true state.
     """
     t = np.asarray(run.t)
     h = float(t[1] - t[0])
