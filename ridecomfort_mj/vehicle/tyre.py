@@ -608,6 +608,22 @@ class TyreForces:
         records. A loop with other MuJoCo calls between its steps calls
         :meth:`mark_step` before each. ``None`` stops recording. Returns the evaluations
         counted since the previous call or mark (to check the evaluations per step).
+
+        Parameters
+        ----------
+        out : ndarray (n, 7, 4) or None
+            Destination, C-contiguous float64; rows as :attr:`TyreState.FIELDS` (SI
+            units: N, N, N, -, rad, m, m).
+
+        Returns
+        -------
+        int
+            Evaluations since the previous call or mark.
+
+        Raises
+        ------
+        ValueError
+            `out` not a C-contiguous float64 array of shape (n, 7, 4).
         """
         done = int(self._entry.record_calls) if self._entry is not None else self._record_calls
         if out is not None and not (
@@ -629,7 +645,13 @@ class TyreForces:
         return done
 
     def mark_step(self, k: int) -> None:
-        """The next evaluation is the first of step k (see :meth:`record_steps`)."""
+        """The next evaluation is the first of step k (see :meth:`record_steps`).
+
+        Parameters
+        ----------
+        k : int
+            Index of the coming step in the recording array.
+        """
         if self._entry is not None:
             self._entry.record_calls = k * self._per_step
         else:
