@@ -132,7 +132,18 @@ class PassengerSubsystem:
 
     def acceleration(self, names=ACCELERATIONS) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(C, D_control, D_disturbance) of acceleration outputs `names` [m/s²]:
-        ``a = C x + D_control u + D_disturbance w``."""
+        ``a = C x + D_control u + D_disturbance w``.
+
+        Parameters
+        ----------
+        names : sequence of str
+            Acceleration outputs (default :data:`ACCELERATIONS`).
+
+        Returns
+        -------
+        tuple of ndarray
+            C (k, 50), D_control (k, 3) [m/s² per N], D_disturbance (k, 4).
+        """
         rows = self._out(names)
         D = self.sys.D[rows]
         return (
