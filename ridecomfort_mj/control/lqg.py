@@ -434,7 +434,20 @@ class NoiseModel:
     sensor_std: tuple[float, float, float] = (1e-5, 1e-5, 1e-5)
 
     def to_json(self) -> dict:
-        """The three fields by name (units in the class docstring)."""
+        """The three fields by name (units in the class docstring).
+
+        Returns
+        -------
+        dict
+            ``process_std`` and ``sensor_std`` as lists, ``force_std`` a float.
+
+        Examples
+        --------
+        >>> from ridecomfort_mj.control.lqg import SPEC_NOISE
+        >>> SPEC_NOISE.to_json()
+        {'process_std': [5.0, 5.0, 5.0, 0.01], 'force_std': 100.0,
+         'sensor_std': [1e-05, 1e-05, 1e-05]}
+        """
         return {
             "process_std": list(self.process_std),
             "force_std": self.force_std,
