@@ -78,7 +78,31 @@ def _p(value: float | str, unit: str, source: str, **allowed):
 
 @dataclass(frozen=True)
 class Segment:
-    """One rigid inertia of the passenger (Table 1) at its reference pose (Table 12)."""
+    """One rigid inertia of the passenger (Table 1) at its reference pose (Table 12).
+
+    Attributes
+    ----------
+    name : str
+        One of :data:`SEGMENTS`.
+    mass : float
+        [kg], Table 1.
+    inertia_yy : float
+        Moment of inertia about the lateral (y) axis through the CG [kg m^2], Table 1.
+    theta0 : float
+        Reference angle of e_t from +x toward +z [rad], Table 12.
+    x0, z0 : float
+        Reference CG position [m], Table 12 (+x posterior, +z up, origin at the seat base).
+
+    Examples
+    --------
+    Table 1's thorax: 16.0746 kg, 1250e-4 kg m^2; Table 12: 104°, (-10.7, 505.7) mm:
+
+    >>> import math
+    >>> from ridecomfort_mj.passenger.parameters import PassengerParameters
+    >>> t = PassengerParameters().segments["thorax"]
+    >>> t.mass, t.inertia_yy, round(math.degrees(t.theta0), 6), t.x0, t.z0
+    (16.0746, 0.125, 104.0, -0.0107, 0.5057)
+    """
 
     name: str
     mass: float  # kg, Table 1
@@ -141,6 +165,23 @@ DISC_BODIES: dict[str, tuple[str, str]] = {
 class Disc:
     """A three-directional disc element (Tables 2-4), SI units.
 
+    Attributes
+    ----------
+    name : str
+        One of :data:`DISCS`.
+    bottom, top : str
+        The bodies it joins (Fig. 2; :data:`DISC_BODIES`).
+    k_axial, k_shear : float
+        Translational stiffnesses [N/m], Table 2 (kN/m in the table).
+    b_axial, b_shear : float
+        Translational dampings [N s/m], Table 3.
+    k_rotary : float
+        [N m/rad], Table 4.
+    b_rotary : float
+        [N m s/rad], Table 4.
+    source : str
+        Which table columns the values come from.
+
     Sign convention (Eq. 8, 18): axial and shear deflections are the relative displacement
     of the bottom body's interface point minus the top body's, positive in compression
     (axial) and along e_s = e_a turned +90° (shear); rotary q_r = ∫(ω_B - ω_T) dt, positive
@@ -159,11 +200,55 @@ class Disc:
     source: str
 
     def stiffness(self, direction: str) -> float:
-        """Stiffness of `direction` (axial, shear [N/m]; rotary [N m/rad])."""
+        """Stiffness of `direction` (axial, shear [N/m]; rotary [N m/rad]).
+
+        Parameters
+        ----------
+        direction : {"axial", "shear", "rotary"}
+            One of :data:`DISC_DIRECTIONS`.
+
+        Returns
+        -------
+        float
+            The stiffness [N/m or N m/rad].
+
+        Examples
+        --------
+        L4L5: Table 2 gives k_a = 450 kN/m (initial) and 162 kN/m (modified); Table 4
+        gives k_r = 80 N m/rad:
+
+        >>> from ridecomfort_mj.passenger.parameters import PassengerParameters
+        >>> PassengerParameters().discs["L4L5"].stiffness("axial")
+        450000.0
+        >>> PassengerParameters(stiffness_set="modified").discs["L4L5"].stiffness("axial")
+        162000.0
+        >>> PassengerParameters().discs["L4L5"].stiffness("rotary")
+        80.0
+        """
         return getattr(self, f"k_{direction}")
 
     def damping(self, direction: str) -> float:
-        """Damping of `direction` (axial, shear [N s/m]; rotary [N m s/rad])."""
+        """Damping of `direction` (axial, shear [N s/m]; rotary [N m s/rad]).
+
+        Parameters
+        ----------
+        direction : {"axial", "shear", "rotary"}
+            One of :data:`DISC_DIRECTIONS`.
+
+        Returns
+        -------
+        float
+            The damping [N s/m or N m s/rad].
+
+        Examples
+        --------
+        Table 3's modified TL1 axial damping is 1436 N s/m, Table 4's b_r 1.2 N m s/rad:
+
+        >>> from ridecomfort_mj.passenger.parameters import PassengerParameters
+        >>> tl1 = PassengerParameters(stiffness_set="modified").discs["TL1"]
+        >>> tl1.damping("axial"), tl1.damping("rotary")
+        (1436.0, 1.2)
+        """
         return getattr(self, f"b_{direction}")
 
 
@@ -190,7 +275,37 @@ INTERFACE_OFFSET_MM = {
 
 @dataclass(frozen=True)
 class Muscle:
-    """A passive tension-only muscle (Tables 6-8, Eq. 10-14, 20, 39), SI units."""
+    """A passive tension-only muscle (Tables 6-8, Eq. 10-14, 20, 39), SI units.
+
+    Attributes
+    ----------
+    name : str
+        One of :data:`MUSCLES`.
+    vertebra : str
+        The body the muscle pulls toward the pelvis.
+    youngs_modulus : float
+        E_m [Pa], Table 6 (kPa in the table).
+    damping_ratio : float
+        ζ_m [-], Table 6.
+    area : float
+        A_m [m^2], Table 7 (cm^2 in the table).
+    rest_length_table7 : float
+        Table 7's L0 [m] (cm in the table).
+    alpha_v, lambda_v : float
+        Vertebral attachment: angle from the vertebral axis [rad] and distance from the
+        CG [m], Table 8.
+    alpha_p, lambda_p : float
+        The same on the pelvis, Table 8.
+
+    Examples
+    --------
+    Tables 6-7's multifidus on L5: E = 91.34 kPa, A = 7.14 cm^2, L0 = 4.81 cm:
+
+    >>> from ridecomfort_mj.passenger.parameters import PassengerParameters
+    >>> m = PassengerParameters().muscles["multifidus_L5"]
+    >>> m.youngs_modulus, round(m.area, 8), round(m.rest_length_table7, 6)
+    (91340.0, 0.000714, 0.0481)
+    """
 
     name: str
     vertebra: str  # the body the muscle pulls toward the pelvis
@@ -219,7 +334,24 @@ _MUSCLE_TABLES = {
 
 @dataclass(frozen=True)
 class Backrest:
-    """A backrest contact point (Table 9) on a spinous process of a segment."""
+    """A backrest contact point (Table 9) on a spinous process of a segment.
+
+    Attributes
+    ----------
+    name : str
+        ``"lumbar"`` or ``"thorax"`` (:data:`BACKRESTS`).
+    segment : str
+        L3 for the lumbar support, thorax (T7) for the thoracic support.
+    d : float
+        Height of the contact above the seat base at β = 0 [m], Table 9.
+    D_x, D_z : float
+        Offsets from the segment's CG to the contact [m], Table 9: the contact sits at
+        (x_CG + D_x, z_CG - D_z).
+    stiffness : float
+        [N/m] (:class:`Seat`).
+    damping : float
+        [N s/m] (:class:`Seat`).
+    """
 
     name: str
     segment: str  # L3 for the lumbar support, thorax (T7) for the thoracic support
@@ -232,7 +364,53 @@ class Backrest:
 
 @dataclass(frozen=True)
 class Seat:
-    """Hip cushion (Table 5) and backrest (Table 9) parameters, SI units."""
+    """Hip cushion (Table 5) and backrest (Table 9) parameters, SI units.
+
+    Every field carries its unit and source (:func:`ridecomfort_mj.provenance.param`).
+
+    Attributes
+    ----------
+    cushion_mass : float
+        [kg], Table 5.
+    cushion_stiffness, cushion_damping : float
+        k_seat [N/m] and b_seat [N s/m], Table 5.
+    backrest_lumbar_stiffness, backrest_thorax_stiffness : float
+        [N/m]; assumed equal to Table 5's k_seat (the spec gives no backrest value).
+    backrest_lumbar_damping, backrest_thorax_damping : float
+        [N s/m]; assumed equal to Table 5's b_seat.
+    backrest_angle : float
+        β [rad], 0 upright, positive reclined; allowed -10° to 45°.
+    backrest_min_preload : float
+        Least push of each backrest contact at a least-energy equilibrium [N] (assumed).
+    backrest_lumbar_position, backrest_thorax_position : float
+        Support moved along e_R after the settle [m] (+ toward the passenger), |.| <= 0.1 m.
+    backrest_lumbar_preload, backrest_thorax_preload : float
+        Target static push of the support after the settle [N], >= 0 (0 = no target);
+        exclusive with a non-zero position.
+    backrest_contact : {"push_only", "two_sided"}
+        Contact law of the pads (:data:`BACKREST_CONTACTS`).
+    lumbar_actuation : {"contact", "literal"}
+        How the lumbar actuator's force acts (:data:`LUMBAR_ACTUATIONS`).
+
+    Raises
+    ------
+    ParameterError
+        For a negative preload, a position out of range, both a position and a preload on
+        one support, or an unknown contact law or actuation.
+
+    Examples
+    --------
+    Table 5: m = 13.6 kg, k_seat = 80 kN/m, b_seat = 1350 N s/m:
+
+    >>> from ridecomfort_mj.passenger.parameters import Seat
+    >>> s = Seat()
+    >>> s.cushion_mass, s.cushion_stiffness, s.cushion_damping
+    (13.6, 80000.0, 1350.0)
+    >>> Seat(backrest_lumbar_preload=-1.0)
+    Traceback (most recent call last):
+    ...
+    ridecomfort_mj.errors.ParameterError: backrest_lumbar_preload = -1 N: a pad only pushes; ...
+    """
 
     cushion_mass: float = _p(13.6, "kg", "Table 5", low=0.0)
     cushion_stiffness: float = _p(80e3, "N/m", "Table 5 (80 kN/m)", low=0.0)
@@ -356,21 +534,78 @@ class Seat:
             )
 
     def support_position(self, which: str) -> float:
-        """The position [m] of backrest support `which` along e_R (+ toward the passenger)."""
+        """The position [m] of backrest support `which` along e_R (+ toward the passenger).
+
+        Parameters
+        ----------
+        which : {"lumbar", "thorax"}
+            The support.
+
+        Returns
+        -------
+        float
+            [m].
+        """
         return float(getattr(self, f"backrest_{which}_position"))
 
     def support_preload(self, which: str) -> float:
-        """The target static push [N] of backrest support `which` (0 = no target)."""
+        """The target static push [N] of backrest support `which` (0 = no target).
+
+        Parameters
+        ----------
+        which : {"lumbar", "thorax"}
+            The support.
+
+        Returns
+        -------
+        float
+            [N].
+
+        Examples
+        --------
+        The default seat moves the lumbar support until it pushes 40 N (issue 19):
+
+        >>> from ridecomfort_mj.passenger.parameters import Seat
+        >>> Seat().support_preload("lumbar"), Seat().support_preload("thorax")
+        (40.0, 0.0)
+        """
         return float(getattr(self, f"backrest_{which}_preload"))
 
     def adjusts_supports(self) -> bool:
-        """True if a support is moved after the settle (a position or a preload is set)."""
+        """True if a support is moved after the settle (a position or a preload is set).
+
+        Returns
+        -------
+        bool
+
+        Examples
+        --------
+        >>> from ridecomfort_mj.passenger.parameters import Seat
+        >>> Seat().adjusts_supports(), Seat(backrest_lumbar_preload=0.0).adjusts_supports()
+        (True, False)
+        """
         return any(
             self.support_position(b) != 0.0 or self.support_preload(b) > 0.0 for b in BACKRESTS
         )
 
     def backrests(self) -> tuple[Backrest, Backrest]:
-        """The lumbar (L3) and thorax (T7) contacts of Table 9 with their stiffness and damping."""
+        """The lumbar (L3) and thorax (T7) contacts of Table 9 with their stiffness and damping.
+
+        Returns
+        -------
+        tuple of Backrest
+            (lumbar, thorax).
+
+        Examples
+        --------
+        Table 9: the thoracic contact is 438.9 mm above the seat base, 64.8 mm behind and
+        66.8 mm below the thorax CG:
+
+        >>> from ridecomfort_mj.passenger.parameters import Seat
+        >>> lumbar, thorax = Seat().backrests()
+        >>> thorax.segment, round(thorax.d, 4), round(thorax.D_x, 4), round(thorax.D_z, 4)
+        ('thorax', 0.4389, 0.0648, 0.0668)
+        """
         return (
             Backrest(
                 "lumbar",
@@ -435,6 +670,28 @@ class PassengerParameters:
         Cushion, backrest and backrest angle β.
     gravity : float
         [m/s^2].
+
+    Raises
+    ------
+    ParameterError
+        For a value outside its allowed set, ``backrest_fit="touch_settled"`` without
+        ``equilibrium="settle"``, or a backrest angle outside -10..45°.
+
+    Examples
+    --------
+    >>> from ridecomfort_mj.passenger.parameters import PassengerParameters
+    >>> p = PassengerParameters()
+    >>> p.stiffness_set, p.equilibrium, p.gravity
+    ('initial', 'settle', 9.81)
+
+    Table 1's eight masses add up to 39.14 kg (the upper body above the cushion):
+
+    >>> round(sum(s.mass for s in p.segments.values()), 4)
+    39.1426
+    >>> PassengerParameters(stiffness_set="soft")
+    Traceback (most recent call last):
+    ...
+    ridecomfort_mj.errors.ParameterError: stiffness_set='soft': allowed are 'modified', 'initial'
     """
 
     stiffness_set: StiffnessSet = _p(
@@ -514,7 +771,13 @@ class PassengerParameters:
     # -- tables ---------------------------------------------------------------------------
     @property
     def segments(self) -> dict[str, Segment]:
-        """The eight inertias (Table 1) at the reference pose (Table 12), SI."""
+        """The eight inertias (Table 1) at the reference pose (Table 12), SI.
+
+        Returns
+        -------
+        dict of str to Segment
+            By name, in :data:`SEGMENTS` order (pelvis up to head).
+        """
         return {
             n: Segment(n, m, iyy * 1e-4, th * DEG, x * MM, z * MM)
             for n, (m, iyy, th, x, z) in _TABLE_1_12.items()
@@ -522,7 +785,23 @@ class PassengerParameters:
 
     @property
     def discs(self) -> dict[str, Disc]:
-        """The eight disc elements with the selected Tables 2-3 column and Table 4, SI."""
+        """The eight disc elements with the selected Tables 2-3 column and Table 4, SI.
+
+        Returns
+        -------
+        dict of str to Disc
+            By name, in :data:`DISCS` order.
+
+        Examples
+        --------
+        Table 2's PelvisSeat axial stiffness: 300 kN/m initial, 108 kN/m modified:
+
+        >>> from ridecomfort_mj.passenger.parameters import PassengerParameters
+        >>> PassengerParameters().discs["PelvisSeat"].k_axial
+        300000.0
+        >>> PassengerParameters(stiffness_set="modified").discs["PelvisSeat"].k_axial
+        108000.0
+        """
         mod = self.stiffness_set == "modified"
         out = {}
         for n in DISCS:
@@ -544,7 +823,13 @@ class PassengerParameters:
 
     @property
     def muscles(self) -> dict[str, Muscle]:
-        """The six muscles of Tables 6-8, SI."""
+        """The six muscles of Tables 6-8, SI.
+
+        Returns
+        -------
+        dict of str to Muscle
+            By name, in :data:`MUSCLES` order.
+        """
         out = {}
         for n in MUSCLES:
             v, e, z, l0, a, av, lv, ap, lp = _MUSCLE_TABLES[n]
@@ -554,7 +839,35 @@ class PassengerParameters:
         return out
 
     def with_backrest_angle(self, beta: float) -> PassengerParameters:
-        """A copy with backrest inclination β [rad] (positive reclines the backrest)."""
+        """A copy with backrest inclination β [rad] (positive reclines the backrest).
+
+        Parameters
+        ----------
+        beta : float
+            β [rad], in -10°..45°.
+
+        Returns
+        -------
+        PassengerParameters
+            The same parameters with ``seat.backrest_angle = beta``.
+
+        Raises
+        ------
+        ParameterError
+            If β is outside -10..45°.
+
+        Examples
+        --------
+        >>> import math
+        >>> from ridecomfort_mj.passenger.parameters import PassengerParameters
+        >>> p = PassengerParameters().with_backrest_angle(math.radians(10.0))
+        >>> round(math.degrees(p.seat.backrest_angle), 6)
+        10.0
+        >>> PassengerParameters().with_backrest_angle(math.radians(60.0))
+        Traceback (most recent call last):
+        ...
+        ridecomfort_mj.errors.ParameterError: backrest angle 60.0 deg is outside the allowed ...
+        """
         return dataclasses.replace(
             self, seat=dataclasses.replace(self.seat, backrest_angle=float(beta))
         )
@@ -635,10 +948,36 @@ LEGACY_PRESET = "modified_least_energy_20N"
 def passenger_preset(name: str | None = None) -> PassengerParameters:
     """The :class:`PassengerParameters` of preset `name` (default :data:`DEFAULT_PRESET`).
 
+    Parameters
+    ----------
+    name : str, optional
+        A key of :data:`PASSENGER_PRESETS`; None for :data:`DEFAULT_PRESET`.
+
+    Returns
+    -------
+    PassengerParameters
+
     Raises
     ------
     ParameterError
         For an unknown name, listing the valid ones (:data:`PASSENGER_PRESETS`).
+
+    Examples
+    --------
+    The legacy preset uses Tables 2-3's modified columns (L5S1 axial 184 kN/m) with a
+    20 N least push on each backrest contact; the default, the initial ones (510 kN/m):
+
+    >>> from ridecomfort_mj.passenger.parameters import passenger_preset
+    >>> legacy = passenger_preset("modified_least_energy_20N")
+    >>> legacy.discs["L5S1"].k_axial, legacy.seat.backrest_min_preload, legacy.equilibrium
+    (184000.0, 20.0, 'least_energy')
+    >>> default = passenger_preset()
+    >>> default.discs["L5S1"].k_axial, default.seat.support_preload("lumbar")
+    (510000.0, 40.0)
+    >>> passenger_preset("nobody")
+    Traceback (most recent call last):
+    ...
+    ridecomfort_mj.errors.ParameterError: unknown passenger preset 'nobody'; valid presets ...
     """
     name = DEFAULT_PRESET if name is None else name
     try:
@@ -652,7 +991,25 @@ def passenger_preset(name: str | None = None) -> PassengerParameters:
 
 
 def preset_name(params: PassengerParameters) -> str | None:
-    """The name of the preset `params` equals, or None (e.g. a modified backrest angle)."""
+    """The name of the preset `params` equals, or None (e.g. a modified backrest angle).
+
+    Parameters
+    ----------
+    params : PassengerParameters
+
+    Returns
+    -------
+    str or None
+
+    Examples
+    --------
+    >>> import math
+    >>> from ridecomfort_mj.passenger.parameters import PassengerParameters, preset_name
+    >>> preset_name(PassengerParameters())
+    'initial_settle_lumbar_40N'
+    >>> print(preset_name(PassengerParameters().with_backrest_angle(math.radians(5.0))))
+    None
+    """
     for name, p in PASSENGER_PRESETS.items():
         if p == params:
             return name
