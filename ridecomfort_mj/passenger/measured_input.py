@@ -53,7 +53,50 @@ HIGHPASS_ORDER = 2
 
 
 def integrate_acceleration(t, a, *, highpass_hz: float = HIGHPASS_HZ) -> np.ndarray:
-    """Velocity [m/s or rad/s] of acceleration `a` [m/s² or rad/s²] on the uniform time `t` [s]."""
+    """Velocity [m/s or rad/s] of acceleration `a` [m/s² or rad/s²] on the uniform time `t` [s].
+
+    The three steps of the module docstring: mean removed, trapezoidal integral with its
+    least-squares line removed, zero-phase Butterworth high-pass at `highpass_hz`.
+
+    Parameters
+    ----------
+    t : array_like, shape (n,)
+        Uniform time [s], n >= 2 (the sampling rate is 1 / median step).
+    a : array_like, shape (n,)
+        Acceleration [m/s² or rad/s²].
+    highpass_hz : float
+        Cut-off of the velocity high-pass [Hz], > 0 and below Nyquist.
+
+    Returns
+    -------
+    numpy.ndarray, shape (n,)
+        Velocity [m/s or rad/s], zero-mean.
+
+    Raises
+    ------
+    ParameterError
+        If the shapes differ or are not 1-D of >= 2 samples, or the cut-off is not positive
+        or not below Nyquist.
+
+    Examples
+    --------
+    A 2 Hz sine of 1 m/s² integrates to -cos(2πft) / (2πf), amplitude 0.0796 m/s; a
+    0.3 m/s² accelerometer offset is removed. In the middle half of a 30 s record at
+    500 Hz the error is below 0.01 % of that amplitude:
+
+    >>> import numpy as np
+    >>> from ridecomfort_mj.passenger import measured_input
+    >>> t = np.arange(0.0, 30.0, 1 / 500)
+    >>> w = 2 * np.pi * 2.0
+    >>> v = measured_input.integrate_acceleration(t, 0.3 + np.sin(w * t))
+    >>> mid = slice(t.size // 4, 3 * t.size // 4)
+    >>> bool(np.max(np.abs(v + np.cos(w * t) / w)[mid]) < 1e-4 / w)
+    True
+    >>> measured_input.integrate_acceleration(t, np.sin(w * t), highpass_hz=300.0)
+    Traceback (most recent call last):
+    ...
+    ridecomfort_mj.errors.ParameterError: high-pass cut-off 300.0 Hz must be below Nyquist 250 Hz
+    """
     t = np.asarray(t, dtype=float)
     a = np.asarray(a, dtype=float)
     if a.shape != t.shape or t.ndim != 1 or t.size < 2:
@@ -94,6 +137,26 @@ def velocities_from_accelerations(
     -------
     SeatTrackInput
         ``W_s``, ``U_s`` [m/s], ``omega_p`` [rad/s] at the record's samples, ``t`` from 0.
+
+    Raises
+    ------
+    ParameterError
+        If no channel is given, or as :func:`integrate_acceleration`.
+
+    Examples
+    --------
+    A heave-only record drives no cruise or pitch, and its time base starts at 0 s:
+
+    >>> import numpy as np
+    >>> from ridecomfort_mj.passenger import measured_input
+    >>> t = np.arange(5.0, 15.0, 1 / 200)
+    >>> u = measured_input.velocities_from_accelerations(t, heave=np.sin(2 * np.pi * t))
+    >>> float(u.t[0]), float(np.abs(u.U_s).max()), float(np.abs(u.omega_p).max())
+    (0.0, 0.0, 0.0)
+    >>> measured_input.velocities_from_accelerations(t)
+    Traceback (most recent call last):
+    ...
+    ridecomfort_mj.errors.ParameterError: --drive needs at least one seat-track acceleration: ...
     """
     t = np.asarray(t, dtype=float)
     if heave is None and cruise is None and pitch is None:
@@ -119,7 +182,26 @@ def drive_summary(
     """:func:`ridecomfort_mj.metrics.passenger_response.arc_summary` of a driven run
     (``run.t``, ``run.signals``) about the model's static deflections ``pm.q0``, the neck
     read as `neck_deflection` (:func:`~ridecomfort_mj.passenger.model.neck_deflections`:
-    ``"interface"`` or ``"joint"``; both readings appear in the deflection outputs)."""
+    ``"interface"`` or ``"joint"``; both readings appear in the deflection outputs).
+
+    Parameters
+    ----------
+    pm : ridecomfort_mj.passenger.model.PassengerModel
+        The loaded passenger (``model``, ``q0``: static deflections [m, rad]).
+    run : object
+        A driven run with ``t`` [s] and ``signals`` (:func:`ridecomfort_mj.passenger.drive`).
+    t_start : float
+        Start of the rated window [s] (the transient before it is left out).
+    neck_deflection : {"interface", "joint"}
+        How the neck's deflection is read.
+
+    Returns
+    -------
+    summary : dict
+        ``arc_summary``'s summary (ARC index and its parts), plus ``"neck_deflection"``.
+    running : dict
+        ``arc_summary``'s running values.
+    """
     signals, q0 = neck_deflections(pm.model, run.signals, pm.q0, neck_deflection)
     summary, running = passenger_response.arc_summary(run.t, signals, q0, t_start=t_start)
     summary["neck_deflection"] = neck_deflection
