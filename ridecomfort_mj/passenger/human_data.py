@@ -15,7 +15,23 @@ from dataclasses import asdict, dataclass
 
 @dataclass(frozen=True)
 class PublishedRange:
-    """A closed range [low, high] of a published quantity, with unit and source."""
+    """A closed range [low, high] of a published quantity, with unit and source.
+
+    Attributes
+    ----------
+    quantity : str
+        What is measured.
+    low, high : float
+        The range's bounds, in `unit`.
+    unit : str
+        Unit of `low` and `high` (e.g. ``"Hz"``).
+    source : str
+        Full reference and the quoted passage.
+    conditions : str
+        Subjects, posture, seat and excitation of the measurement.
+    citation : str
+        Short form for plot legends.
+    """
 
     quantity: str
     low: float
@@ -77,10 +93,58 @@ RANGES = (
 
 
 def in_range(value: float, rng: PublishedRange) -> bool:
-    """Whether `value` lies in the closed range `rng`."""
+    """Whether `value` lies in the closed range `rng`.
+
+    Parameters
+    ----------
+    value : float
+        The model's figure, in ``rng.unit``.
+    rng : PublishedRange
+        The published range.
+
+    Returns
+    -------
+    bool
+        ``rng.low <= value <= rng.high`` (bounds included).
+
+    Examples
+    --------
+    Maeda & Mansfield (2005) found the seated apparent mass peaking at 4-6.5 Hz; the
+    4.5-5 Hz of most other studies lies inside that range:
+
+    >>> from ridecomfort_mj.passenger import human_data as hd
+    >>> r = hd.APPARENT_MASS_PEAK_FREQUENCY_HZ
+    >>> (r.low, r.high, r.unit)
+    (4.0, 6.5, 'Hz')
+    >>> hd.in_range(6.5, r), hd.in_range(3.9, r)
+    (True, False)
+    >>> o = hd.APPARENT_MASS_PEAK_FREQUENCY_OTHER_STUDIES_HZ
+    >>> hd.in_range(o.low, r) and hd.in_range(o.high, r)
+    True
+    """
     return rng.low <= value <= rng.high
 
 
 def as_dict() -> dict:
-    """All published ranges, JSON-ready, by quantity."""
+    """All published ranges, JSON-ready, by quantity.
+
+    Returns
+    -------
+    dict of str to dict
+        For each range of :data:`RANGES`, its fields (``low``, ``high`` in ``unit``, the
+        source...).
+
+    Examples
+    --------
+    Zhang et al. report the elastic seat's seat-to-head peak at about 4 Hz (width
+    assumed, ±0.5 Hz):
+
+    >>> from ridecomfort_mj.passenger import human_data as hd
+    >>> d = hd.as_dict()
+    >>> len(d)
+    3
+    >>> e = d[hd.SEAT_TO_HEAD_PEAK_FREQUENCY_ELASTIC_SEAT_HZ.quantity]
+    >>> e["low"], e["high"], e["unit"]
+    (3.5, 4.5, 'Hz')
+    """
     return {r.quantity: asdict(r) for r in RANGES}
