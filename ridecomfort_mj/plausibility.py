@@ -93,6 +93,13 @@ class Implausible:
     unit : str
     message : str
         One line for the user.
+
+    Examples
+    --------
+    >>> from ridecomfort_mj.plausibility import Implausible
+    >>> w = Implausible("disc_shear", "L5S1", 0.008, 0.0064, "m", "L5S1 shear 8 mm")
+    >>> w.to_json()["limit"], w.to_json()["unit"]
+    (0.0064, 'm')
     """
 
     name: str
@@ -103,6 +110,7 @@ class Implausible:
     message: str
 
     def to_json(self) -> dict:
+        """The record as a JSON-ready dict (keys as the attributes; value/limit in unit)."""
         return {
             "name": self.name,
             "where": self.where,
@@ -119,7 +127,49 @@ def _peak(a) -> float:
 
 
 def check_car_run(run, seat: str | None = None) -> list[Implausible]:
-    """Warnings for a :class:`ridecomfort_mj.vehicle.CarRun` (travel, airborne, acceleration)."""
+    """Warnings for a :class:`ridecomfort_mj.vehicle.CarRun` (travel, airborne, acceleration).
+
+    Parameters
+    ----------
+    run : ridecomfort_mj.vehicle.CarRun
+        Read: ``corners``, ``suspension_travel`` (n, 4) [m] from static equilibrium,
+        ``tyre_normal_force`` (n, 4) [N], ``cg_acc`` and ``seat_track_acc[seat]``
+        (n, 3) [m/s^2] (the median, i.e. gravity, is removed before the peak is taken).
+    seat : str, optional
+        The one seat track to check; None checks every seat of the run.
+
+    Returns
+    -------
+    list of Implausible
+        ``suspension_travel`` (peak > :data:`SUSPENSION_TRAVEL_LIMIT`), ``tyre_airborne``
+        (share of samples with normal force <= 0 N > :data:`AIRBORNE_SHARE_LIMIT`),
+        ``acceleration`` (peak of the norm > :data:`ACCELERATION_LIMIT`); empty if none.
+
+    Examples
+    --------
+    A synthetic run: the right wheel travels 0.15 m and is off the road for the first
+    tenth of a second (10 % of the run); the seat track peaks at 60 m/s² (6.1 g) above
+    gravity; the left wheel and the CG stay inside every limit:
+
+    >>> import numpy as np
+    >>> from types import SimpleNamespace
+    >>> from ridecomfort_mj import plausibility
+    >>> t = np.arange(0.0, 1.0, 1e-3)
+    >>> sine, g = np.sin(2 * np.pi * t), np.full_like(t, 9.81)
+    >>> z = np.zeros_like(t)
+    >>> run = SimpleNamespace(
+    ...     corners=["fl", "fr"],
+    ...     suspension_travel=np.column_stack([0.02 * sine, 0.15 * sine]),
+    ...     tyre_normal_force=np.column_stack([3000 + z, np.where(t < 0.1, 0.0, 3000.0)]),
+    ...     cg_acc=np.column_stack([z, z, g]),
+    ...     seat_track_acc={"driver": np.column_stack([z, z, g + 60.0 * sine])},
+    ... )
+    >>> for w in plausibility.check_car_run(run):
+    ...     print(w.name, w.where, round(w.value, 3), round(w.limit, 3))
+    suspension_travel fr 0.15 0.1
+    tyre_airborne fr 0.1 0.05
+    acceleration seat_track_driver 60.0 49.033
+    """
     out = []
     for i, c in enumerate(run.corners):
         v = _peak(run.suspension_travel[:, i])
@@ -173,7 +223,37 @@ def check_car_run(run, seat: str | None = None) -> list[Implausible]:
 
 def check_passenger(signals: Mapping[str, np.ndarray]) -> list[Implausible]:
     """Warnings for the passenger's disc deflections ``<disc>_<axial|shear|rotary>`` [m, rad]
-    about their first sample (the static equilibrium)."""
+    about their first sample (the static equilibrium).
+
+    Parameters
+    ----------
+    signals : mapping of str to numpy.ndarray
+        Deflection time series, axial and shear [m], rotary [rad]; keys absent are skipped.
+
+    Returns
+    -------
+    list of Implausible
+        ``disc_axial``, ``disc_shear``, ``disc_rotary`` for each disc whose peak deflection
+        about its first sample exceeds :data:`DISC_AXIAL_LIMIT` (9 mm),
+        :data:`DISC_SHEAR_LIMIT` (6.4 mm) or :data:`DISC_ROTATION_LIMIT` (20°).
+
+    Examples
+    --------
+    A static L5S1 shear of 10 mm (the spec's parameters give about that) does not count;
+    8 mm of motion about it does. 0.1 rad (5.7°) of L4L5 rotation is inside 20°:
+
+    >>> import numpy as np
+    >>> from ridecomfort_mj import plausibility
+    >>> t = np.linspace(0.0, 1.0, 101)
+    >>> signals = {
+    ...     "L5S1_shear": 0.010 + 0.008 * np.sin(2 * np.pi * t),
+    ...     "L4L5_rotary": 0.1 * np.sin(2 * np.pi * t),
+    ... }
+    >>> [w.message for w in plausibility.check_passenger(signals)]
+    ['L5S1 shear deflection 8 mm is past the physiological range 6.4 mm']
+    >>> plausibility.check_passenger({"L5S1_shear": 0.010 + 0.001 * np.sin(2 * np.pi * t)})
+    []
+    """
     out = []
     for disc in DISCS:
         for direction, (limit, unit) in _DISC_LIMITS.items():
@@ -232,7 +312,35 @@ def check_passenger_run(
 def check_record(
     channels: Mapping[str, np.ndarray], *, angular: frozenset[str] = frozenset(("rx", "ry", "rz"))
 ) -> list[Implausible]:
-    """Warnings for a measured record's translational acceleration channels [m/s^2]."""
+    """Warnings for a measured record's translational acceleration channels [m/s^2].
+
+    Parameters
+    ----------
+    channels : mapping of str to numpy.ndarray
+        Channel name to samples [m/s^2] (angular channels [rad/s^2] are skipped).
+    angular : frozenset of str
+        Names of the angular channels, not checked.
+
+    Returns
+    -------
+    list of Implausible
+        Per channel (median removed): ``record_rms`` if its r.m.s. exceeds
+        :data:`RECORD_RMS_LIMIT` (10 g), else ``record_peak`` if its peak exceeds
+        :data:`RECORD_PEAK_LIMIT` (50 g).
+
+    Examples
+    --------
+    A 1 m/s² sine written in mm/s² has an r.m.s. of 1000/√2 = 707.1 "m/s²" = 72.1 g and
+    is flagged; the same sine in m/s² and a large angular channel are not:
+
+    >>> import numpy as np
+    >>> from ridecomfort_mj import plausibility
+    >>> t = np.arange(0.0, 1.0, 1e-3)
+    >>> rec = {"az": 1e3 * np.sin(2 * np.pi * 5 * t), "ax": np.sin(2 * np.pi * 5 * t),
+    ...        "ry": 1e3 * np.sin(2 * np.pi * 5 * t)}
+    >>> [(w.name, w.where, round(w.value, 1)) for w in plausibility.check_record(rec)]
+    [('record_rms', 'az', 707.1)]
+    """
     out = []
     for name, a in channels.items():
         if name in angular:
@@ -271,7 +379,26 @@ def check_record(
 
 
 def lines(warnings: list[Implausible]) -> list[str]:
-    """One line per warning name: ``disc_shear: ... at L5S1 (97 mm), L4L5 (149 mm)``."""
+    """One line per warning name: ``disc_shear: ... at L5S1 (97 mm), L4L5 (149 mm)``.
+
+    Parameters
+    ----------
+    warnings : list of Implausible
+
+    Returns
+    -------
+    list of str
+        One line per distinct ``name``, in first-seen order; several places of one name
+        are listed with the message of the worst (largest value / limit).
+
+    Examples
+    --------
+    >>> from ridecomfort_mj.plausibility import Implausible, lines
+    >>> ws = [Implausible("disc_shear", "L5S1", 0.008, 0.0064, "m", "L5S1 8 mm"),
+    ...       Implausible("disc_shear", "L4L5", 0.012, 0.0064, "m", "L4L5 12 mm")]
+    >>> lines(ws)
+    ['disc_shear: 2 places (L5S1, L4L5); worst: L4L5 12 mm']
+    """
     out = []
     for name in dict.fromkeys(w.name for w in warnings):
         ws = [w for w in warnings if w.name == name]
@@ -294,7 +421,34 @@ def raise_if_strict(
 ) -> None:
     """With `strict`, raise `error` naming every warning: :class:`DivergenceError` (exit 1)
     for a computed result, :class:`ParameterError` (exit 2) for an input record, whose
-    implausible values are the input's (a unit declared wrongly), not a computation's."""
+    implausible values are the input's (a unit declared wrongly), not a computation's.
+
+    Parameters
+    ----------
+    warnings : list of Implausible
+        The warnings of the result.
+    strict : bool
+        ``--strict``: raise if there is any warning.
+    what : str
+        The result, for the message.
+    error : type of Exception
+        The exception to raise.
+
+    Raises
+    ------
+    DivergenceError or `error`
+        With `strict` and at least one warning.
+
+    Examples
+    --------
+    >>> from ridecomfort_mj.plausibility import Implausible, raise_if_strict
+    >>> ws = [Implausible("disc_shear", "L5S1", 0.008, 0.0064, "m", "L5S1 8 mm")]
+    >>> raise_if_strict(ws, False)
+    >>> raise_if_strict(ws, True, "the ride")
+    Traceback (most recent call last):
+    ...
+    ridecomfort_mj.errors.DivergenceError: the ride is implausible (--strict): disc_shear: L5S1 8 mm
+    """
     if strict and warnings:
         raise error(f"{what} is implausible (--strict): " + "; ".join(lines(warnings)))
 
