@@ -55,6 +55,11 @@ def passenger_timestep(params: PassengerParameters, rule: str | None = None) -> 
     float
         [s] a step of the grid 1 ms / 2^k.
 
+    Raises
+    ------
+    ParameterError
+        If `rule` is not in :data:`STEP_RULES`.
+
     Notes
     -----
     ``rule="limit"`` (default, issue 21): the largest step of the grid within RK4's hard
@@ -72,10 +77,22 @@ def passenger_timestep(params: PassengerParameters, rule: str | None = None) -> 
 
     Examples
     --------
+    The initial set's |λ_all| = 2599 1/s allows 2.785 / 2599 = 1.07 ms, so the limit
+    rule takes 1 ms; the margin rule needs |λ| dt <= 2.785 / 2 with |λ| = 2421 1/s, i.e.
+    dt <= 0.575 ms: 0.5 ms. The modified set (|λ| = 1081 1/s) takes 1 ms under both:
+
     >>> from ridecomfort_mj.passenger import PassengerParameters
+    >>> from ridecomfort_mj.passenger.loader import passenger_timestep
+    >>> p = PassengerParameters()
+    >>> passenger_timestep(p), passenger_timestep(p, rule="margin")
+    (0.001, 0.0005)
     >>> p = PassengerParameters(stiffness_set="modified", equilibrium="least_energy")
     >>> passenger_timestep(p), passenger_timestep(p, rule="margin")
     (0.001, 0.001)
+    >>> passenger_timestep(p, rule="fast")
+    Traceback (most recent call last):
+    ...
+    ridecomfort_mj.errors.ParameterError: rule must be one of limit, margin, got 'fast'
     """
     rule = params.step_rule if rule is None else rule
     if rule not in STEP_RULES:
@@ -85,7 +102,37 @@ def passenger_timestep(params: PassengerParameters, rule: str | None = None) -> 
 
 def all_engaged_fastest_eigenvalue(model, qpos) -> float:
     """Largest |λ| [1/s] about `qpos` with every one-sided element of `model` engaged
-    (its force clamp removed: linear in both directions)."""
+    (its force clamp removed: linear in both directions).
+
+    Parameters
+    ----------
+    model : mujoco.MjModel
+        The passenger (not changed: the clamps are removed on a copy).
+    qpos : numpy.ndarray, shape (nq,)
+        Linearization point [m, rad].
+
+    Returns
+    -------
+    float
+        max |λ| of the continuous-time linearization [1/s].
+
+    Examples
+    --------
+    For the initial set at the stress-free Table 12 pose, |λ_all| = 2599 1/s, above the
+    2421 1/s with the clamps in place (a clamped element standing open adds nothing);
+    RK4's limit 2.785 / |λ_all| is then 1.07 ms:
+
+    >>> from ridecomfort_mj.passenger import PassengerParameters
+    >>> from ridecomfort_mj.passenger.equilibrium import settle_preload
+    >>> from ridecomfort_mj.passenger.loader import all_engaged_fastest_eigenvalue
+    >>> from ridecomfort_mj.passenger.mjcf import build_passenger_spec
+    >>> from ridecomfort_mj.passenger.model import RK4_STABILITY_LIMIT, fastest_eigenvalue
+    >>> p = PassengerParameters()
+    >>> m = build_passenger_spec(p, preload=settle_preload(p)).compile()
+    >>> lam = all_engaged_fastest_eigenvalue(m, m.qpos0)
+    >>> round(lam), round(fastest_eigenvalue(m, m.qpos0)), round(1e3 * RK4_STABILITY_LIMIT / lam, 2)
+    (2599, 2421, 1.07)
+    """
     m = copy.deepcopy(model)
     m.actuator_forcelimited[one_sided_actuators(model)] = 0
     return fastest_eigenvalue(m, qpos)
@@ -158,7 +205,7 @@ def load(
         Newton polishes it).
     timestep : float, optional
         [s] override of :func:`passenger_timestep`. A step beyond the RK4 stability limit
-        is rejected.
+        (|λ| dt > 2.785 at the equilibrium) is rejected.
     step_rule : {"limit", "margin"}, optional
         Replaces ``params.step_rule`` (the rule of :func:`passenger_timestep`; the model's
         ``params`` then carry it, so the scene and the controllers follow).
@@ -166,11 +213,25 @@ def load(
         Solve the equilibrium and set the drive feed-forward. If False, the model is built
         with the preset's starting preload (stress-free for "settle") at the Table 12 pose.
 
+    Returns
+    -------
+    PassengerModel
+        The compiled model, its parameters, the solved equilibrium (None with
+        ``equilibrium=False``), the element preloads [N, N m] and, for a settled preset,
+        the reference qpos (the equilibrium the MJCF is re-referenced at).
+
     Raises
     ------
     EquilibriumError
         When the preset has no stable equilibrium (e.g. ``"modified_settle"``: the loading
         path folds at 0.993 g).
+    ParameterError
+        For an unknown preset or step rule, a `timestep` beyond RK4's stability limit, or
+        two-sided pads of which one pulls at equilibrium.
+
+    Notes
+    -----
+    No example here: a load takes more than a second (the settle and the equilibrium).
     """
     if params is None or isinstance(params, str):
         params = passenger_preset(params)
@@ -236,6 +297,16 @@ def passenger_xml(params: PassengerParameters | str | None = None) -> str:
     :func:`passenger_timestep` are baked in, and the equilibrium is the keyframe
     ``seated`` (``mj_resetDataKeyframe(m, d, m.key("seated").id)``): a settled preset's
     equilibrium departs from the reference pose.
+
+    Parameters
+    ----------
+    params : PassengerParameters or str, optional
+        As :func:`load` (default: the default preset).
+
+    Returns
+    -------
+    str
+        :data:`HEADER` followed by the MJCF text.
     """
     pm = load(params)
     spec = build_passenger_spec(
@@ -251,7 +322,18 @@ def passenger_xml(params: PassengerParameters | str | None = None) -> str:
 
 def write_passenger_mjcf(path: Path = PASSENGER_XML) -> Path:
     """Write the generated default model to `path` (mjcf/passenger/passenger.xml); returns the
-    path."""
+    path.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        Destination file (its folder is created if missing).
+
+    Returns
+    -------
+    pathlib.Path
+        `path`.
+    """
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(passenger_xml())
     return path
