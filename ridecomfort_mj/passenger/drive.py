@@ -56,6 +56,35 @@ class SeatTrackInput:
 
     ``W_s`` heave (up), ``U_s`` cruise (forward, = passenger -x), ``omega_p`` pitch rate
     (positive nose-down, ISO 8855 pitch about the vehicle's left axis).
+
+    Attributes
+    ----------
+    t : numpy.ndarray, shape (n,)
+        Time [s], strictly increasing, n >= 2.
+    W_s : numpy.ndarray, shape (n,)
+        Heave velocity, up positive [m/s].
+    U_s : numpy.ndarray, shape (n,)
+        Cruise velocity, forward positive [m/s].
+    omega_p : numpy.ndarray, shape (n,)
+        Pitch rate, nose-down positive [rad/s].
+
+    Raises
+    ------
+    ParameterError
+        For a `t` that is not 1-D of >= 2 finite, strictly increasing samples, or a series
+        of another shape or with NaN/inf.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from ridecomfort_mj.passenger.drive import SeatTrackInput
+    >>> u = SeatTrackInput(np.array([0.0, 0.5, 1.0]), [0.0, 0.1, 0.0], np.zeros(3), np.zeros(3))
+    >>> float(u.W_s.max())
+    0.1
+    >>> SeatTrackInput(np.array([0.0, 1.0, 1.0]), np.zeros(3), np.zeros(3), np.zeros(3))
+    Traceback (most recent call last):
+    ...
+    ridecomfort_mj.errors.ParameterError: t must be strictly increasing (first violation at index 2)
     """
 
     t: np.ndarray
@@ -95,14 +124,47 @@ class SeatTrackInput:
 
     @classmethod
     def zeros(cls, duration: float, dt: float = 1e-3) -> SeatTrackInput:
-        """A seat track at rest for `duration` [s] sampled every `dt` [s]."""
+        """A seat track at rest for `duration` [s] sampled every `dt` [s].
+
+        Parameters
+        ----------
+        duration : float
+            [s], the last sample is at `duration`.
+        dt : float
+            Sampling interval [s].
+
+        Returns
+        -------
+        SeatTrackInput
+            All three velocities zero.
+
+        Examples
+        --------
+        One second at 1 ms: 1001 samples, 0 to 1 s:
+
+        >>> from ridecomfort_mj.passenger.drive import SeatTrackInput
+        >>> u = SeatTrackInput.zeros(1.0)
+        >>> u.t.size, float(u.t[-1]), float(abs(u.W_s).max())
+        (1001, 1.0, 0.0)
+        """
         t = np.arange(0.0, duration + 0.5 * dt, dt)
         z = np.zeros_like(t)
         return cls(t, z, z.copy(), z.copy())
 
     @classmethod
     def from_csv(cls, path: str | Path) -> SeatTrackInput:
-        """Read a CSV with header ``t, W_s, U_s, omega_p`` (SI units)."""
+        """Read a CSV with header ``t, W_s, U_s, omega_p`` (SI units); see
+        :func:`read_seat_track_csv`.
+
+        Parameters
+        ----------
+        path : str or pathlib.Path
+            The CSV file.
+
+        Returns
+        -------
+        SeatTrackInput
+        """
         return read_seat_track_csv(path)
 
 
@@ -112,8 +174,36 @@ SEAT_TRACK_COLUMNS = ("t", "W_s", "U_s", "omega_p")
 def read_seat_track_csv(path: str | Path) -> SeatTrackInput:
     """Read seat-track velocities from a CSV file with columns ``t, W_s, U_s, omega_p``.
 
-    Raises ValueError naming the file, line and column for missing columns, unparsable or
-    non-finite values and too few rows.
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        CSV with a header naming at least ``t`` [s], ``W_s``, ``U_s`` [m/s] and
+        ``omega_p`` [rad/s] (any order; other columns are ignored; blank lines skipped).
+
+    Returns
+    -------
+    SeatTrackInput
+
+    Raises
+    ------
+    ParameterError
+        Naming the file, line and column, for an empty file, missing columns, unparsable
+        or non-finite values and fewer than 2 rows (and as :class:`SeatTrackInput`).
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> from ridecomfort_mj.passenger.drive import read_seat_track_csv
+    >>> path = pathlib.Path(tempfile.mkdtemp()) / "track.csv"
+    >>> _ = path.write_text("t,W_s,U_s,omega_p\\n0,0,20,0\\n0.001,0.01,20,0\\n")
+    >>> u = read_seat_track_csv(path)
+    >>> u.t.tolist(), u.W_s.tolist(), u.U_s.tolist()
+    ([0.0, 0.001], [0.0, 0.01], [20.0, 20.0])
+    >>> _ = path.write_text("t,W_s,U_s\\n0,0,0\\n")
+    >>> read_seat_track_csv(path)
+    Traceback (most recent call last):
+    ...
+    ridecomfort_mj.errors.ParameterError: ...track.csv: missing column(s) omega_p; ...
     """
     path = Path(path)
     with io.StringIO(inputs.read_text(path, "seat-track CSV"), newline="") as fh:
@@ -165,6 +255,21 @@ class DrivenRun:
     (passenger) frame without gravity at the seat track, cushion, L5, L3, head;
     ``seat_track_{x,z,pitch}`` positions and ``W_s``, ``U_s``, ``omega_p`` realised
     seat-track velocities.
+
+    Attributes
+    ----------
+    t : numpy.ndarray, shape (n,)
+        Sample times [s] (signals of step k at the state before it).
+    signals : dict of str to numpy.ndarray
+        The named signals above, each shape (n,).
+    qpos : numpy.ndarray, shape (n, nq)
+        State after each step [m, rad].
+    qvel : numpy.ndarray, shape (n, nv)
+        Velocities after each step [m/s, rad/s].
+    timestep : float
+        The step [s].
+    stepper : {"rk4", "etd", "etd_fixed"}
+        Which stepper made the run.
     """
 
     t: np.ndarray
@@ -175,7 +280,17 @@ class DrivenRun:
     stepper: str = "rk4"  # "rk4", "etd" or "etd_fixed" (drive's `stepper`)
 
     def deflection(self, name: str) -> np.ndarray:
-        """Deflection history of element `name` [m or rad]."""
+        """Deflection history of element `name` [m or rad].
+
+        Parameters
+        ----------
+        name : str
+            A key of :attr:`signals` (e.g. ``"L5S1_axial"``).
+
+        Returns
+        -------
+        numpy.ndarray, shape (n,)
+        """
         return self.signals[name]
 
     def on_time_base(self, dt: float) -> DrivenRun:
@@ -183,8 +298,39 @@ class DrivenRun:
 
         A passenger stepped finer than a car recorded at 1 ms (e.g. 0.5 ms: the initial
         stiffness set with ``step_rule="margin"``): this puts both on the car's samples
-        without interpolation. Raises ParameterError unless `dt` is a whole multiple of
-        the run's timestep."""
+        without interpolation.
+
+        Parameters
+        ----------
+        dt : float
+            The new sampling interval [s], a whole multiple of :attr:`timestep`.
+
+        Returns
+        -------
+        DrivenRun
+            `self` if ``dt == timestep``, else every k-th sample with ``timestep = dt``.
+
+        Raises
+        ------
+        ParameterError
+            Unless `dt` is a whole multiple (>= 1) of the run's timestep.
+
+        Examples
+        --------
+        A 0.5 ms run put on a 1 ms base keeps every second sample:
+
+        >>> import numpy as np
+        >>> from ridecomfort_mj.passenger.drive import DrivenRun
+        >>> t = np.arange(5) * 5e-4
+        >>> run = DrivenRun(t, {"L5S1_axial": 2 * t}, np.zeros((5, 1)), np.zeros((5, 1)), 5e-4)
+        >>> slow = run.on_time_base(1e-3)
+        >>> slow.t.tolist(), slow.timestep
+        ([0.0, 0.001, 0.002], 0.001)
+        >>> run.on_time_base(7.5e-4)
+        Traceback (most recent call last):
+        ...
+        ridecomfort_mj.errors.ParameterError: time base 0.00075 s is not a whole multiple ...
+        """
         k = dt / self.timestep
         if not (k >= 1 and abs(k - round(k)) < 1e-9):
             raise ParameterError(
@@ -217,6 +363,53 @@ def control_sequence(
     The drives take accelerations: a_k = (v(t_k + dt) - v(t_k)) / dt, which MuJoCo's
     RK4 step (constant acceleration over the step) turns back into exactly v(t_k + dt);
     so does the ETD step (exact for a constant acceleration).
+
+    Parameters
+    ----------
+    pm : PassengerModel
+        The passenger (its actuators ``drive_U_s``, ``drive_W_s``, ``drive_omega_p`` and
+        F_cH, F_cL, F_cT are set).
+    inp : SeatTrackInput
+        Seat-track velocities, interpolated linearly to the steps.
+    t_sim : numpy.ndarray, shape (n,)
+        Step start times [s].
+    seat_forces : numpy.ndarray, shape (n, 3), optional
+        F_cH, F_cL, F_cT [N] per step (+ pushes the body away from the seat).
+    dt : float, optional
+        Step [s]; default the model's timestep.
+
+    Returns
+    -------
+    ctrl : numpy.ndarray, shape (n, nu)
+        Per-step controls: drive accelerations [m/s^2, rad/s^2] and seat forces [N].
+    v0 : numpy.ndarray, shape (3,)
+        Initial (U_s, W_s, omega_p) [m/s, m/s, rad/s].
+
+    Raises
+    ------
+    ParameterError
+        If `seat_forces` is not of shape (n, 3).
+
+    Examples
+    --------
+    A heave velocity ramp of 0.1 m/s per second is a constant 0.1 m/s^2 heave acceleration
+    at every step; the cruise drive starts at its 20 m/s and does not accelerate:
+
+    >>> import numpy as np
+    >>> from ridecomfort_mj.passenger import PassengerParameters
+    >>> from ridecomfort_mj.passenger.equilibrium import settle_preload
+    >>> from ridecomfort_mj.passenger.mjcf import build_passenger_spec
+    >>> from ridecomfort_mj.passenger.model import PassengerModel
+    >>> p = PassengerParameters()
+    >>> pre = settle_preload(p)
+    >>> pm = PassengerModel(build_passenger_spec(p, preload=pre).compile(), p, None, pre)
+    >>> from ridecomfort_mj.passenger.drive import SeatTrackInput, control_sequence
+    >>> inp = SeatTrackInput([0.0, 1.0], [0.0, 0.1], [20.0, 20.0], [0.0, 0.0])
+    >>> ctrl, v0 = control_sequence(pm, inp, np.arange(0.0, 0.01, 1e-3), None)
+    >>> ctrl[:, pm.model.actuator("drive_W_s").id].round(12).tolist() == [0.1] * 10
+    True
+    >>> v0.tolist(), float(abs(ctrl[:, pm.model.actuator("drive_U_s").id]).max())
+    ([20.0, 0.0, 0.0], 0.0)
     """
     m = pm.model
     dt = m.opt.timestep if dt is None else dt
@@ -285,6 +478,25 @@ def drive(
     native : bool, optional
         ETD only: the C loop (``passenger/native/etd.c``, bit-identical to the NumPy one)
         when True, the NumPy loop when False; None (default): C when it builds.
+    initial_qpos : numpy.ndarray, shape (nq,), optional
+        Start state [m, rad]; default the static equilibrium.
+
+    Returns
+    -------
+    DrivenRun
+        One sample per step over ``[t[0], t[-1])``.
+
+    Raises
+    ------
+    ParameterError
+        For an unknown stepper, a `timestep` with RK4 or a non-positive one, or bad
+        `seat_forces`.
+    DivergenceError
+        If the state turns non-finite.
+
+    Notes
+    -----
+    No example here: a drive of the settled passenger needs :func:`load` (> 1 s).
     """
     progress = check_progress(progress)
     m = pm.model
@@ -382,9 +594,18 @@ def signals_from_sensordata(
     m : MjModel
         The passenger model, or a scene holding it with element names prefixed `prefix`.
     sens : (n, nsensordata) array
+        Recorded sensordata rows.
+    prefix : str
+        Prefix of the passenger's element names in `m` (``"passenger_"`` in a scene).
     world_to_passenger : (n, 3, 3) array, optional
         Rotation from the world frame into the passenger frame (x posterior, z up) per
         sample; identity in the passenger-only model.
+
+    Returns
+    -------
+    dict of str to numpy.ndarray
+        The signals of :class:`DrivenRun` (deflections about the springs' rest [m, rad],
+        forces [N], kinematic accelerations with gravity added back [m/s^2]).
     """
 
     def col(name, k=0):
@@ -434,7 +655,28 @@ def signals_from_sensordata(
 
 def passenger_parameters(run: SavedRun):
     """The :class:`~ridecomfort_mj.passenger.parameters.PassengerParameters` a passenger run
-    was made with."""
+    was made with.
+
+    Runs saved before a field existed get the value every run then used (before issue
+    11: least-energy, Table 9 pads; before 19: supports at Table 9, push-only pads; before
+    21: the ``"margin"`` step rule; no parameters at all: :data:`LEGACY_PRESET`).
+
+    Parameters
+    ----------
+    run : SavedRun
+        A saved passenger run (its ``meta["passenger_parameters"]`` is read).
+
+    Returns
+    -------
+    PassengerParameters
+
+    Examples
+    --------
+    >>> from types import SimpleNamespace
+    >>> from ridecomfort_mj.passenger.drive import passenger_parameters
+    >>> passenger_parameters(SimpleNamespace(meta={})).stiffness_set
+    'modified'
+    """
     d = run.meta.get("passenger_parameters")
     if d is None:  # runs saved before the parameters were recorded: the legacy default
         return passenger_preset(LEGACY_PRESET)
@@ -476,6 +718,31 @@ def save_passenger_run(
     signals are sampled at ``t[k]``; the saved ``qpos`` is realigned to ``t``: row 0 is the
     start state (``initial_qpos``, default the static equilibrium the run starts from)
     and row k the state after step k - 1. The equilibrium is saved as ``reference_qpos``.
+
+    Parameters
+    ----------
+    directory : str or pathlib.Path
+        The run directory to write (whole or not at all).
+    pm : PassengerModel
+        The model the run was made with.
+    run : DrivenRun
+        The run.
+    label : str, optional
+        Stored as ``meta["label"]``.
+    meta : mapping, optional
+        Further metadata (overrides the passenger's record).
+    initial_qpos : numpy.ndarray, shape (nq,), optional
+        Start state [m, rad]; required if `pm` has no equilibrium.
+
+    Returns
+    -------
+    pathlib.Path
+        The run's directory.
+
+    Raises
+    ------
+    ParameterError
+        If `pm` has no equilibrium and no `initial_qpos` is given.
     """
     if pm.equilibrium is None and initial_qpos is None:
         raise ParameterError("the passenger model has no equilibrium: pass initial_qpos")
@@ -508,7 +775,24 @@ def save_passenger_run(
 
 def departure_from_reference(pm: PassengerModel) -> dict[str, dict[str, float]]:
     """Each segment's CG displacement [m] and angle change [rad] at the equilibrium
-    relative to the Table 12 pose (zero for a least-energy preset, which holds it)."""
+    relative to the Table 12 pose (zero for a least-energy preset, which holds it).
+
+    Parameters
+    ----------
+    pm : PassengerModel
+        A model with its equilibrium.
+
+    Returns
+    -------
+    dict of str to dict
+        Per segment: ``dx_m``, ``dz_m`` (CG displacement, +x posterior, +z up [m]) and
+        ``dtheta_rad`` (change of θ, + toward +z from +x [rad]).
+
+    Raises
+    ------
+    RuntimeError
+        If `pm` was loaded without equilibrium.
+    """
     m = pm.model
     d0, d1 = mujoco.MjData(m), mujoco.MjData(m)
     d0.qpos[:] = m.qpos0
@@ -531,7 +815,17 @@ def departure_from_reference(pm: PassengerModel) -> dict[str, dict[str, float]]:
 def equilibrium_record(pm: PassengerModel) -> dict:
     """The equilibrium as result files record it: ``method``, ``preset``, ``converged``,
     ``min_stiffness_eigenvalue`` and the ``q0`` table [m, rad], the pose's departure from
-    Table 12 and which unilateral elements carry load (force > 0.01 N)."""
+    Table 12 and which unilateral elements carry load (force > 0.01 N).
+
+    Parameters
+    ----------
+    pm : PassengerModel
+
+    Returns
+    -------
+    dict
+        JSON-ready; the equilibrium's entries are None for a model without one.
+    """
     eq = pm.equilibrium
     return {
         "method": pm.params.equilibrium,
@@ -586,6 +880,23 @@ def contact_summary(signals: Mapping[str, Any], static_forces: Mapping[str, floa
     -----
     A push-only contact (q_R >= 0) never has force < 0; a two-sided pad
     (``seat.backrest_contact="two_sided"``) shows its pulling in ``pull_share``.
+
+    Examples
+    --------
+    The lumbar pad touches (pushes 10 N) for half the run and stands open for the other
+    half, while F_cL applies -5 N throughout: half the samples it acts across the gap, all
+    of them pulling; the net force is negative (the seat would pull) whenever the pad is
+    open:
+
+    >>> import numpy as np
+    >>> from ridecomfort_mj.passenger.drive import contact_summary
+    >>> f = np.r_[np.full(5, 10.0), np.zeros(5)]
+    >>> c = contact_summary({"force_backrest_lumbar": f, "force_F_cL": np.full(10, -5.0)})
+    >>> r = c["backrest_lumbar"]
+    >>> r["contact_share"], r["min_net_force_N"], r["pull_share"]
+    (0.5, -5.0, 0.5)
+    >>> r["actuator_through_air_share"], r["actuator_pull_through_air_share"]
+    (0.5, 0.5)
     """
     out = {}
     for contact, actuator in SEAT_CONTACT_ACTUATORS.items():
@@ -618,7 +929,18 @@ def backrest_record(pm: PassengerModel) -> dict:
     compression), the seat's ``target_preload_N`` (0 = none; None for a least-energy
     passenger, which does not move its supports), the contact law, and whether
     its actuator acts (``actuator_gain`` 0: the pad stands open and the actuator has
-    nothing to push; ``lumbar_actuation="literal"`` keeps F_cL on L3 across the gap)."""
+    nothing to push; ``lumbar_actuation="literal"`` keeps F_cL on L3 across the gap).
+
+    Parameters
+    ----------
+    pm : PassengerModel
+
+    Returns
+    -------
+    dict
+        ``{"lumbar": {...}, "thorax": {...}}``, JSON-ready; the equilibrium's entries are
+        None for a model without one.
+    """
     eq, seat = pm.equilibrium, pm.params.seat
     out = {}
     for b, act in (("lumbar", "F_cL"), ("thorax", "F_cT")):
@@ -639,7 +961,32 @@ def backrest_record(pm: PassengerModel) -> dict:
 
 
 def passenger_record(pm: PassengerModel) -> dict:
-    """``{"passenger_preset", "passenger_parameters", "passenger_q0"}`` for a result file."""
+    """``{"passenger_preset", "passenger_parameters", "passenger_q0"}`` for a result file.
+
+    Parameters
+    ----------
+    pm : PassengerModel
+
+    Returns
+    -------
+    dict
+        The preset's name (None if the parameters match none), the parameters and the
+        static deflections [m, rad] (None without equilibrium).
+
+    Examples
+    --------
+    >>> from ridecomfort_mj.passenger import PassengerParameters
+    >>> from ridecomfort_mj.passenger.equilibrium import settle_preload
+    >>> from ridecomfort_mj.passenger.mjcf import build_passenger_spec
+    >>> from ridecomfort_mj.passenger.model import PassengerModel
+    >>> p = PassengerParameters()
+    >>> pre = settle_preload(p)
+    >>> pm = PassengerModel(build_passenger_spec(p, preload=pre).compile(), p, None, pre)
+    >>> from ridecomfort_mj.passenger.drive import passenger_record
+    >>> r = passenger_record(pm)
+    >>> r["passenger_preset"], r["passenger_q0"]
+    ('initial_settle_lumbar_40N', None)
+    """
     return {
         "passenger_preset": preset_name(pm.params),
         "passenger_parameters": pm.params,
@@ -664,7 +1011,37 @@ def check_runaway(
 
     Beyond it the passenger model is not valid (a lumbar disc rotated 20° or sheared 2 cm),
     whether or not MuJoCo raised a warning: the closed loops and ``simulate`` end such a
-    run as failed (exit 1)."""
+    run as failed (exit 1).
+
+    Parameters
+    ----------
+    signals : mapping of str to numpy.ndarray
+        The run's deflections [m, rad] by name.
+    q0 : mapping of str to float
+        Their static values [m, rad].
+    what : str
+        The run, for the message.
+    terms : sequence of str
+        The deflections checked (default ARC's six lumbar terms).
+
+    Raises
+    ------
+    DivergenceError
+        If a rotary term deviates more than 0.35 rad, or an axial/shear term more than
+        0.02 m, from its static value.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from ridecomfort_mj.passenger.drive import check_runaway
+    >>> check_runaway({"L5S1_rotary": np.array([0.10, 0.40])}, {"L5S1_rotary": 0.10},
+    ...               "the run", terms=["L5S1_rotary"])
+    >>> check_runaway({"L5S1_rotary": np.array([0.10, 0.50])}, {"L5S1_rotary": 0.10},
+    ...               "the run", terms=["L5S1_rotary"])
+    Traceback (most recent call last):
+    ...
+    ridecomfort_mj.errors.DivergenceError: the run diverged (ran away): ... deviates 0.4 rad ...
+    """
     for term in terms:
         dev = float(np.max(np.abs(np.asarray(signals[term]) - q0[term])))
         lim = RUNAWAY_ROTATION if term.endswith("rotary") else RUNAWAY_TRANSLATION
