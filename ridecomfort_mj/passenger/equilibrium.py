@@ -53,7 +53,27 @@ UNILATERAL = ("cushion", *tuple(f"backrest_{b}" for b in BACKRESTS), *MUSCLES)
 
 
 def element_stiffness(params: PassengerParameters) -> dict[str, float]:
-    """Stiffness of every element by name [N/m or N m/rad] (Tables 2-5, Eq. 39)."""
+    """Stiffness of every element by name [N/m or N m/rad] (Tables 2-5, Eq. 39).
+
+    Parameters
+    ----------
+    params : PassengerParameters
+
+    Returns
+    -------
+    dict of str to float
+        The 24 disc terms ``<disc>_<axial|shear|rotary>`` (Tables 2, 4), ``cushion``
+        (Table 5), ``backrest_lumbar``, ``backrest_thorax`` and the six muscles (Eq. 39,
+        k_m = E_m A_m / L0): 33 elements.
+
+    Examples
+    --------
+    >>> from ridecomfort_mj.passenger import PassengerParameters
+    >>> from ridecomfort_mj.passenger.equilibrium import element_stiffness
+    >>> k = element_stiffness(PassengerParameters(stiffness_set="modified"))
+    >>> len(k), k["cushion"], k["L5S1_axial"], k["Neck_rotary"]
+    (33, 80000.0, 184000.0, 400.0)
+    """
     geo = PassengerGeometry(params)
     k = {f"{d}_{kind}": params.discs[d].stiffness(kind) for d in DISCS for kind in DISC_DIRECTIONS}
     k["cushion"] = params.seat.cushion_stiffness
@@ -79,11 +99,33 @@ def solve_preload(params: PassengerParameters | None = None) -> dict[str, float]
     distribution (Menabrea/Castigliano), taken with the geometry held at the reference
     pose. The quadratic programme is strictly convex, so the answer is unique.
 
+    Parameters
+    ----------
+    params : PassengerParameters, optional
+        Default :class:`PassengerParameters` ().
+
     Returns
     -------
     dict
         ``{element: q0}`` [m or rad] for the 24 disc deflections, ``cushion``,
-        ``backrest_lumbar``, ``backrest_thorax`` and the six muscles.
+        ``backrest_lumbar``, ``backrest_thorax`` and the six muscles (compression of the
+        seat elements and stretch of the muscles positive; a unilateral element left at
+        zero force gets -:data:`INACTIVE_GAP`).
+
+    Examples
+    --------
+    Upright (β = 0) the backrests push horizontally, so the cushion carries the whole
+    weight of the passenger and the cushion mass, (39.1426 + 13.6) kg x 9.81 m/s^2 =
+    517.40 N (Tables 1, 5), and both backrest contacts sit at their 20 N minimum push:
+
+    >>> from ridecomfort_mj.passenger import PassengerParameters
+    >>> from ridecomfort_mj.passenger.equilibrium import solve_preload
+    >>> p = PassengerParameters(stiffness_set="modified", equilibrium="least_energy")
+    >>> q0 = solve_preload(p)
+    >>> round(80e3 * q0["cushion"], 2), round((39.1426 + 13.6) * 9.81, 2)
+    (517.4, 517.4)
+    >>> round(80e3 * q0["backrest_lumbar"], 6), round(80e3 * q0["backrest_thorax"], 6)
+    (20.0, 20.0)
     """
     params = params or PassengerParameters()
     model = build_passenger_spec(params).compile()
@@ -239,12 +281,53 @@ def solve_equilibrium(
     :func:`settle` does). With the modified set that path folds at about 0.98 g (the
     lumbar column buckles); the initial set settles (docs/passenger.md, "Equilibrium").
 
+    Parameters
+    ----------
+    model : mujoco.MjModel
+        The passenger (not changed: gravity is scaled on a copy).
+    params : PassengerParameters, optional
+        Its parameters (default :class:`PassengerParameters` ()).
+    tol : float
+        Residual tolerance on the generalized forces [N, N m].
+    load_steps : int
+        Equal gravity increments up to 1 g (1: full gravity at once).
+    max_iter : int
+        Newton iterations per increment.
+    start : numpy.ndarray, shape (nq,), optional
+        Starting configuration [m, rad]; default ``model.qpos0``.
+
+    Returns
+    -------
+    Equilibrium
+        ``qpos`` [m, rad], element deflections ``q0`` [m, rad] and ``forces`` [N, N m],
+        the ``residual`` [N, N m], ``stiffness_eigenvalues`` (ascending, all > 0),
+        Newton ``iterations`` and the ``seat_track_load`` (x [N], z [N], pitch [N m]) the
+        drives hold.
+
     Raises
     ------
     EquilibriumError
         If Newton fails at some load factor, or converges to an equilibrium whose tangent
         stiffness is not positive definite. The message names the fold: the last load
         factor with a stable equilibrium and the first without one (bisected to 1e-4 g).
+    ParameterError
+        If `load_steps` is not an integer >= 1.
+
+    Examples
+    --------
+    With the least-energy preload the Table 12 pose is balanced already; the seat track
+    carries the weight of passenger and cushion, 517.40 N, and the equilibrium is stable:
+
+    >>> from ridecomfort_mj.passenger import PassengerParameters
+    >>> from ridecomfort_mj.passenger.equilibrium import solve_equilibrium, solve_preload
+    >>> from ridecomfort_mj.passenger.mjcf import build_passenger_spec
+    >>> p = PassengerParameters(stiffness_set="modified", equilibrium="least_energy")
+    >>> m = build_passenger_spec(p, preload=solve_preload(p)).compile()
+    >>> eq = solve_equilibrium(m, p)
+    >>> bool(eq.residual < 1e-9), round(float(eq.seat_track_load[1]), 2)
+    (True, 517.4)
+    >>> bool(eq.stiffness_eigenvalues[0] > 0)
+    True
     """
     params = params or PassengerParameters()
     if not (isinstance(load_steps, int) and load_steps >= 1):
@@ -313,7 +396,30 @@ def solve_equilibrium(
 def settle_preload(params: PassengerParameters) -> dict[str, float]:
     """The element preloads of the Section 2.6 start: none, except that with
     ``muscle_rest_length="table7"`` each muscle's unstretched length is Table 7's L0, so
-    it starts stretched by (length at Table 12) - L0 [m] (negative: slack)."""
+    it starts stretched by (length at Table 12) - L0 [m] (negative: slack).
+
+    Parameters
+    ----------
+    params : PassengerParameters
+
+    Returns
+    -------
+    dict of str to float
+        ``{muscle: stretch [m]}``, or empty (stress-free).
+
+    Examples
+    --------
+    The longissimus is 265.5 mm long at Table 12 (Eq. 14) against Table 7's 265.7 mm, so
+    it starts slack by 0.19 mm:
+
+    >>> from ridecomfort_mj.passenger import PassengerParameters
+    >>> from ridecomfort_mj.passenger.equilibrium import settle_preload
+    >>> settle_preload(PassengerParameters())
+    {}
+    >>> pre = settle_preload(PassengerParameters(muscle_rest_length="table7"))
+    >>> round(1e3 * pre["longissimus"], 2)
+    -0.19
+    """
     if params.muscle_rest_length != "table7":
         return {}
     geo = PassengerGeometry(params)
@@ -326,8 +432,41 @@ def settle(
     """Section 2.6: from the stress-free Table 12 pose, continue gravity 0 -> 1 g.
 
     `model` is built with :func:`settle_preload` (stress-free but for Table 7 muscle
-    stretch). Raises :class:`EquilibriumError` naming the fold when there is no stable
-    equilibrium on the path (the modified set, docs/passenger.md)."""
+    stretch).
+
+    Parameters
+    ----------
+    model : mujoco.MjModel
+        The stress-free passenger.
+    params : PassengerParameters
+        Its parameters.
+    load_steps : int
+        Gravity increments of the loading path.
+
+    Returns
+    -------
+    Equilibrium
+        As :func:`solve_equilibrium`.
+
+    Raises
+    ------
+    EquilibriumError
+        Naming the fold when there is no stable equilibrium on the path (the modified set,
+        docs/passenger.md).
+
+    Examples
+    --------
+    The settled initial set departs from Table 12, but the seat track still carries the
+    517.40 N weight of passenger and cushion:
+
+    >>> from ridecomfort_mj.passenger import PassengerParameters
+    >>> from ridecomfort_mj.passenger.equilibrium import settle, settle_preload
+    >>> from ridecomfort_mj.passenger.mjcf import build_passenger_spec
+    >>> p = PassengerParameters()
+    >>> eq = settle(build_passenger_spec(p, preload=settle_preload(p)).compile(), p)
+    >>> round(float(eq.seat_track_load[1]), 2), bool(eq.stiffness_eigenvalues[0] > 0)
+    (517.4, True)
+    """
     return solve_equilibrium(model, params, load_steps=load_steps)
 
 
@@ -372,6 +511,19 @@ def adjust_supports(
     Settling with the support already moved is not the same thing: the loading path then
     starts with the pad pressed into the stress-free Table 12 pose (docs/passenger.md,
     "Backrest supports").
+
+    Parameters
+    ----------
+    model : mujoco.MjModel
+        The settled passenger; its supports are moved on a shallow copy.
+    params : PassengerParameters
+        Its parameters (``seat`` gives positions, preloads and the contact law).
+    eq : Equilibrium
+        The settled equilibrium of `model`.
+    touch : bool
+        Move an open pad onto the back first (``backrest_fit="touch_settled"``).
+    max_iter : int
+        Newton iterations per solve, and secant iterations on a target preload.
 
     Returns
     -------
@@ -433,6 +585,29 @@ def adjust_supports(
 
 def set_drive_feedforward(model: mujoco.MjModel, eq: Equilibrium) -> None:
     """Put the static seat-track load into the drive servos' constant bias (biasprm[0]),
-    so the servos hold the seat track at equilibrium with zero velocity error."""
+    so the servos hold the seat track at equilibrium with zero velocity error.
+
+    Parameters
+    ----------
+    model : mujoco.MjModel
+        The passenger (changed in place: ``biasprm[0]`` of ``drive_U_s``, ``drive_W_s``,
+        ``drive_omega_p``).
+    eq : Equilibrium
+        Its equilibrium (``seat_track_load``: x [N], z [N], pitch [N m]).
+
+    Examples
+    --------
+    The heave servo then holds the 517.40 N weight of passenger and cushion:
+
+    >>> from ridecomfort_mj.passenger import PassengerParameters
+    >>> from ridecomfort_mj.passenger.equilibrium import (
+    ...     set_drive_feedforward, solve_equilibrium, solve_preload)
+    >>> from ridecomfort_mj.passenger.mjcf import build_passenger_spec
+    >>> p = PassengerParameters(stiffness_set="modified", equilibrium="least_energy")
+    >>> m = build_passenger_spec(p, preload=solve_preload(p)).compile()
+    >>> set_drive_feedforward(m, solve_equilibrium(m, p))
+    >>> round(float(m.actuator("drive_W_s").biasprm[0]), 2)
+    517.4
+    """
     for aname, load in zip(DRIVE_ACTUATORS, eq.seat_track_load):
         model.actuator(aname).biasprm[0] = load
