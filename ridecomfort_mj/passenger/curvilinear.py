@@ -57,7 +57,37 @@ def _perp(e: np.ndarray) -> np.ndarray:
 
 @dataclass
 class CurvilinearModel:
-    """The curvilinear passenger about a configuration (see the module docstring)."""
+    """The curvilinear passenger about a configuration (see the module docstring).
+
+    The coordinates X (25,) are displacements from the start configuration: the cushion's
+    height, then (x, z, θ) of each segment of
+    :data:`~ridecomfort_mj.passenger.parameters.SEGMENTS` [m, m, rad]. Build one with
+    :func:`from_passenger`.
+
+    Attributes
+    ----------
+    names : list of str
+        ``"cushion"``, then the segments.
+    cg0 : dict of str to numpy.ndarray
+        CG (x, z) of each body at the start configuration [m].
+    points0 : dict
+        ``(body, point name)`` -> (x, z) [m]: disc interface points and centres, muscle
+        attachments, pad contacts.
+    anchors : dict of str to numpy.ndarray
+        Backrest anchor (x, z) [m].
+    mass : numpy.ndarray, shape (25,)
+        Diagonal mass matrix [kg, kg m^2] (Tables 1, 5).
+    k : dict of str to float
+        Element stiffness [N/m, N m/rad]; 0 for an inactive unilateral element.
+    q0 : dict of str to float
+        Element deflections at the start [m, rad].
+    gravity : float
+        [m/s^2].
+    direction : {"cg_line", "bottom_body"}
+        Disc force directions (see below).
+    application : {"interface", "centre"}
+        Where the disc forces act (see below).
+    """
 
     names: list[str]  # "cushion", then the segments
     cg0: dict  # (x, z) at the start configuration [m]
@@ -91,7 +121,19 @@ class CurvilinearModel:
         return cg[body] + _rot(th[body]) @ (p0 - self.cg0[body])
 
     def generalized_force(self, X: np.ndarray) -> np.ndarray:
-        """Q(X): gravity plus every element's force, per coordinate [N, N m]."""
+        """Q(X): gravity plus every element's force, per coordinate [N, N m].
+
+        Parameters
+        ----------
+        X : numpy.ndarray, shape (25,)
+            Displacement from the start configuration [m, rad].
+
+        Returns
+        -------
+        numpy.ndarray, shape (25,)
+            Generalized forces [N for heights and positions, N m for angles]; zero at an
+            equilibrium.
+        """
         cg, th = self._unpack(X)
         F = {b: np.zeros(2) for b in self.names}
         M = {b: 0.0 for b in self.names}
@@ -169,7 +211,20 @@ class CurvilinearModel:
         return np.array(Q)
 
     def stiffness(self, X: np.ndarray | None = None, eps: float = 1e-7) -> np.ndarray:
-        """Tangent stiffness -∂Q/∂X by central differences [N/m, N, N m/rad]."""
+        """Tangent stiffness -∂Q/∂X by central differences [N/m, N, N m/rad].
+
+        Parameters
+        ----------
+        X : numpy.ndarray, shape (25,), optional
+            Where [m, rad]; default the start configuration (X = 0).
+        eps : float
+            Difference step [m, rad].
+
+        Returns
+        -------
+        numpy.ndarray, shape (25, 25)
+            K (not symmetrized: the static forces' geometric stiffness is included).
+        """
         X = np.zeros(self.mass.size) if X is None else X
         K = np.empty((X.size, X.size))
         for i in range(X.size):
@@ -179,7 +234,25 @@ class CurvilinearModel:
         return K
 
     def equilibrium(self, tol: float = 1e-9, max_iter: int = 30) -> np.ndarray:
-        """Newton on Q(X) = 0 from the start configuration; returns X [m, rad]."""
+        """Newton on Q(X) = 0 from the start configuration; returns X [m, rad].
+
+        Parameters
+        ----------
+        tol : float
+            Residual tolerance [N, N m].
+        max_iter : int
+            Newton steps.
+
+        Returns
+        -------
+        numpy.ndarray, shape (25,)
+            The equilibrium displacement [m, rad].
+
+        Raises
+        ------
+        EquilibriumError
+            If the residual stays above `tol` after `max_iter` steps.
+        """
         X = np.zeros(self.mass.size)
         for _ in range(max_iter):
             r = self.generalized_force(X)
@@ -192,7 +265,18 @@ class CurvilinearModel:
         )
 
     def natural_frequencies(self, X: np.ndarray | None = None) -> np.ndarray:
-        """Undamped natural frequencies [Hz], ascending (symmetric part of K)."""
+        """Undamped natural frequencies [Hz], ascending (symmetric part of K).
+
+        Parameters
+        ----------
+        X : numpy.ndarray, shape (25,), optional
+            Where to linearize [m, rad]; default the start configuration.
+
+        Returns
+        -------
+        numpy.ndarray, shape (25,)
+            f_i = √λ_i / 2π of K φ = λ M φ [Hz] (negative λ clipped to 0).
+        """
         K = self.stiffness(X)
         w2 = scipy.linalg.eigh(0.5 * (K + K.T), np.diag(self.mass), eigvals_only=True)
         return np.sqrt(np.clip(w2, 0.0, None)) / (2 * np.pi)
@@ -204,7 +288,46 @@ def from_passenger(
     """The curvilinear model at `pm`'s equilibrium, with its element deflections and the
     chain's stiffnesses (inactive unilateral elements: 0). ``direction="bottom_body",
     application="centre"`` is the chain's own kinematics written in absolute coordinates
-    (a check of this module: it reproduces the chain's modes)."""
+    (a check of this module: it reproduces the chain's modes).
+
+    Parameters
+    ----------
+    pm : PassengerModel
+        A model with its equilibrium (MuJoCo's kinematics give the points).
+    direction : {"cg_line", "bottom_body"}
+        Disc force directions: the current CG-CG line (Eq. 4, the spec) or axes fixed in
+        the lower body (the chain).
+    application : {"interface", "centre"}
+        Disc forces at the two Eq. 6 interface points (the spec) or at the disc centre
+        (the chain).
+
+    Returns
+    -------
+    CurvilinearModel
+        About `pm`'s equilibrium (X = 0).
+
+    Examples
+    --------
+    Written with the chain's kinematics, the curvilinear model is balanced at the chain's
+    equilibrium and reproduces its modes (1.79 Hz, 3.60 Hz...) to within 0.1 %:
+
+    >>> import numpy as np
+    >>> from ridecomfort_mj.passenger import PassengerParameters
+    >>> from ridecomfort_mj.passenger.equilibrium import solve_equilibrium, solve_preload
+    >>> from ridecomfort_mj.passenger.mjcf import build_passenger_spec
+    >>> from ridecomfort_mj.passenger.model import PassengerModel
+    >>> p = PassengerParameters(stiffness_set="modified", equilibrium="least_energy")
+    >>> pre = solve_preload(p)
+    >>> m = build_passenger_spec(p, preload=pre).compile()
+    >>> pm = PassengerModel(m, p, solve_equilibrium(m, p), pre)
+    >>> from ridecomfort_mj.passenger import curvilinear
+    >>> c = curvilinear.from_passenger(pm, direction="bottom_body", application="centre")
+    >>> bool(np.abs(c.generalized_force(np.zeros(25))).max() < 1e-6)
+    True
+    >>> f, f_chain = c.natural_frequencies(), curvilinear.chain_natural_frequencies(pm)
+    >>> f[:2].round(2), bool(np.max(np.abs(f / f_chain - 1)) < 1e-3)
+    (array([1.79, 3.6 ]), True)
+    """
     m = pm.model
     d = mujoco.MjData(m)
     d.qpos[:] = pm.solved_equilibrium().qpos
@@ -273,7 +396,18 @@ def from_passenger(
 
 def chain_natural_frequencies(pm: PassengerModel) -> np.ndarray:
     """Undamped natural frequencies [Hz] of the joint chain (MuJoCo), seat track held:
-    eigenvalues of M⁻¹K from the linearization at equilibrium."""
+    eigenvalues of M⁻¹K from the linearization at equilibrium.
+
+    Parameters
+    ----------
+    pm : PassengerModel
+        A model with its equilibrium.
+
+    Returns
+    -------
+    numpy.ndarray
+        One frequency per passenger DOF (25) [Hz], ascending.
+    """
     L = linearize_continuous(pm.model, pm.solved_equilibrium().qpos, inputs=[])
     A = np.asarray(L.sys.A)
     names = list(L.state_names)
