@@ -69,8 +69,10 @@ TIMESTEP = 1e-3
 """s. With RK4: the small-amplitude nonlinear transmissibility matches the continuous
 linear model to 0.16 % at 1 ms (0.3 % at 2 ms), whereas semi-implicit Euler / implicitfast
 is first order (14 % at 1 ms, 3.5 % at 0.25 ms on seat->L5 at 4.6 Hz). The fastest
-eigenvalue is |λ| ≈ 1080 1/s, so RK4 (stable for |λ|dt < 2.8) has a 2.6x margin at 1 ms.
-See docs/passenger.md, "Timestep"."""
+eigenvalue of the modified set is |λ| ≈ 1080 1/s, so RK4 (stable for |λ|dt < 2.8) has a
+2.6x margin at 1 ms (the initial set: |λ| = 2421 1/s, 2599 1/s with every one-sided
+element engaged; :func:`ridecomfort_mj.passenger.passenger_timestep` chooses each set's
+step). See docs/passenger.md, "Timestep"."""
 
 
 INTEGRATOR = mujoco.mjtIntegrator.mjINT_RK4
@@ -220,7 +222,8 @@ def build_passenger_spec(
     Parameters
     ----------
     params : PassengerParameters, optional
-        Defaults to the spec's modified set with an upright backrest.
+        Defaults to :class:`PassengerParameters` () (the default preset's tables: the
+        initial stiffness set, upright backrest).
     preload : dict, optional
         Static deflection q0 of each element at the reference pose (Table 12), by name
         (``L5S1_axial``, ``cushion``, ``backrest_lumbar``, ``multifidus_L5``... [m, rad]),
@@ -248,6 +251,41 @@ def build_passenger_spec(
         touch the back puts no force on it (docs/passenger.md, "Backrest fit"), unless
         ``seat.lumbar_actuation == "literal"`` (F_cL then acts on L3 across the gap).
         ``seat.backrest_contact == "two_sided"`` removes the pads' push-only clamp.
+
+    Returns
+    -------
+    mujoco.MjSpec
+        The spec (``.compile()`` gives the model, ``.to_xml()`` the MJCF): 25 passenger
+        DOF plus the 3 seat-track joints, RK4 at `timestep`, contacts disabled (every
+        force is an element).
+
+    Examples
+    --------
+    The compiled model carries the tables' values exactly: Table 1's thorax, Tables 2-4's
+    L5S1 and neck springs (initial set), and the longissimus' affine bias
+    [k L0, -k, -b] of Eq. 39 (k = E A / L0 with the geometric L0, b = 2 ζ √(k m_v)):
+
+    >>> from ridecomfort_mj.passenger import PassengerParameters
+    >>> from ridecomfort_mj.passenger.geometry import PassengerGeometry
+    >>> from ridecomfort_mj.passenger.mjcf import build_passenger_spec
+    >>> p = PassengerParameters()
+    >>> m = build_passenger_spec(p).compile()
+    >>> m.nv, m.opt.timestep
+    (28, 0.001)
+    >>> float(m.body("thorax").mass[0]), float(m.body("thorax").inertia[1])
+    (16.0746, 0.125)
+    >>> j = m.joint("disc_L5S1_axial")
+    >>> float(m.jnt_stiffness[j.id]), float(m.dof_damping[j.dofadr[0]])
+    (510000.0, 1200.0)
+    >>> float(m.jnt_stiffness[m.joint("disc_Neck_rotary").id])
+    400.0
+    >>> g = PassengerGeometry(p)
+    >>> k, b = g.muscle_stiffness("longissimus"), g.muscle_damping("longissimus")
+    >>> bias = m.actuator("muscle_longissimus").biasprm[:3]
+    >>> bool(abs(bias[0] - k * g.muscle_rest_length("longissimus")) < 1e-9)
+    True
+    >>> bool(abs(bias[1] + k) < 1e-9 and abs(bias[2] + b) < 1e-9)
+    True
     """
     p = params or PassengerParameters()
     pre = dict(preload or {})
