@@ -76,6 +76,33 @@ def scene_timestep(
     -------
     float
         [s] a multiple of :data:`STEP_GRID`.
+
+    Raises
+    ------
+    ParameterError
+        For an unknown `rule`, or when no step of the grid is stable.
+
+    Examples
+    --------
+    With the modified set the tyre slip loop (1656 1/s, Table 13) bounds the "limit"
+    rule: 2.785 / 1656 = 1.68 ms, on the 0.25 ms grid 1.5 ms; the "margin" rule's
+    2.785 / 2 / 1081 1/s = 1.29 ms gives 1.25 ms:
+
+    >>> import numpy as np
+    >>> from ridecomfort_mj.passenger import PassengerParameters
+    >>> from ridecomfort_mj.passenger.equilibrium import solve_equilibrium, solve_preload
+    >>> from ridecomfort_mj.passenger.mjcf import build_passenger_spec
+    >>> from ridecomfort_mj.passenger.model import PassengerModel
+    >>> p = PassengerParameters(stiffness_set="modified", equilibrium="least_energy")
+    >>> pre = solve_preload(p)
+    >>> m = build_passenger_spec(p, preload=pre).compile()
+    >>> pm = PassengerModel(m, p, solve_equilibrium(m, p), pre)
+    >>> from ridecomfort_mj import scene, vehicle
+    >>> vp = vehicle.VehicleParameters()
+    >>> round(vehicle.slip_loop_rate(vp.tyres(), np.full(4, vp.wheel_inertia)))
+    1656
+    >>> scene.scene_timestep(pm), scene.scene_timestep(pm, rule="margin")
+    (0.0015, 0.00125)
     """
     rule = pm.params.step_rule if rule is None else rule
     if rule not in psg.STEP_RULES:
@@ -101,7 +128,40 @@ def scene_timestep(
 
 
 def seat_base_position(seats: vehicle.SeatTrackPositions, seat: str) -> np.ndarray:
-    """Seat base relative to the sprung CG, chassis frame [m]."""
+    """Seat base relative to the sprung CG, chassis frame [m].
+
+    Parameters
+    ----------
+    seats : vehicle.SeatTrackPositions
+        Seat-track sites relative to the sprung CG, chassis frame (x forward, y left,
+        z up) [m].
+    seat : {"fl", "fr", "rl", "rr"}
+        Which seat.
+
+    Returns
+    -------
+    numpy.ndarray, shape (3,)
+        The seat-track site raised by :data:`SEAT_BASE_HEIGHT` [m].
+
+    Raises
+    ------
+    ParameterError
+        For an unknown seat.
+
+    Examples
+    --------
+    The rear right seat track is 0.25 m below the sprung CG; the seat base 0.30 m above
+    it, 0.05 m above the CG:
+
+    >>> from ridecomfort_mj import scene, vehicle
+    >>> st = vehicle.SeatTrackPositions()
+    >>> scene.seat_base_position(st, "rr").round(4)
+    array([-1.0186, -0.37  ,  0.05  ])
+    >>> scene.seat_base_position(st, "back")
+    Traceback (most recent call last):
+    ...
+    ridecomfort_mj.errors.ParameterError: unknown seat 'back'; allowed are fl, fr, rl, rr
+    """
     if seat not in ONE_WAY_SEATS:
         raise ParameterError(f"unknown seat {seat!r}; allowed are {', '.join(ONE_WAY_SEATS)}")
     return np.asarray(getattr(seats, seat), float) + np.array([0.0, 0.0, SEAT_BASE_HEIGHT])
@@ -109,7 +169,23 @@ def seat_base_position(seats: vehicle.SeatTrackPositions, seat: str) -> np.ndarr
 
 @dataclass
 class Scene:
-    """A compiled car + passenger model with what is needed to run and read it."""
+    """A compiled car + passenger model with what is needed to run and read it.
+
+    Attributes
+    ----------
+    model : mujoco.MjModel
+        Car and passenger (passenger names prefixed :data:`PREFIX`).
+    pm : PassengerModel
+        The passenger it was built from.
+    vparams : vehicle.VehicleParameters
+        The car.
+    seats : vehicle.SeatTrackPositions
+        Seat-track sites [m].
+    seat : str
+        The seat the passenger sits on.
+    road : RoadProfile or None
+        The road drawn as a height field, if any.
+    """
 
     model: mujoco.MjModel
     pm: psg.PassengerModel
@@ -120,7 +196,12 @@ class Scene:
 
     @property
     def passenger_dofs(self) -> np.ndarray:
-        """DOF addresses of the 25 passenger joints in the scene model."""
+        """DOF addresses of the 25 passenger joints in the scene model.
+
+        Returns
+        -------
+        numpy.ndarray of int, shape (25,)
+        """
         return np.array(
             [self.model.joint(PREFIX + j).dofadr[0] for j in psg.passenger_dof_joints()]
         )
@@ -176,6 +257,43 @@ def build_scene(
         ``control/`` are discretised (a scene loop needs the two equal). Passive rides
         may use :func:`scene_timestep` (docs/speed.md, "Step rule (default)": the
         convergence check passes there; 1.5 ms with the modified set, 1.5x fewer steps).
+    vparams : VehicleParameters, optional
+        The car (default Table 13).
+    seats : SeatTrackPositions, optional
+        Seat-track sites (default the spec's).
+    seat : {"fl", "fr", "rl", "rr"}
+        Where the passenger sits.
+    visual : bool
+        Build the visual scene (and the road's height field).
+
+    Returns
+    -------
+    Scene
+
+    Raises
+    ------
+    ParameterError
+        For an unknown seat or integrator, or a non-positive `timestep`.
+
+    Examples
+    --------
+    The passenger and cushion, 39.1426 + 13.6 kg (Tables 1, 5), ride on the chassis:
+
+    >>> from ridecomfort_mj.passenger import PassengerParameters
+    >>> from ridecomfort_mj.passenger.equilibrium import solve_equilibrium, solve_preload
+    >>> from ridecomfort_mj.passenger.mjcf import build_passenger_spec
+    >>> from ridecomfort_mj.passenger.model import PassengerModel
+    >>> p = PassengerParameters(stiffness_set="modified", equilibrium="least_energy")
+    >>> pre = solve_preload(p)
+    >>> m = build_passenger_spec(p, preload=pre).compile()
+    >>> pm = PassengerModel(m, p, solve_equilibrium(m, p), pre)
+    >>> from ridecomfort_mj import scene
+    >>> sc = scene.build_scene(pm, visual=False)
+    >>> names = ["cushion", "pelvis", "L5", "L4", "L3", "L2", "L1", "thorax", "head"]
+    >>> round(sum(float(sc.model.body(scene.PREFIX + n).mass[0]) for n in names), 4)
+    52.7426
+    >>> len(sc.passenger_dofs), sc.model.opt.timestep
+    (25, 0.001)
     """
     pm = pm or psg.load()
     vp = vparams or vehicle.VehicleParameters()
@@ -206,7 +324,18 @@ def build_scene(
 
 @dataclass(frozen=True)
 class SceneRun:
-    """A scene run: the car's signals and the passenger's named signals."""
+    """A scene run: the car's signals and the passenger's named signals.
+
+    Attributes
+    ----------
+    car : vehicle.CarRun
+        The car's run (with the scene's sensordata).
+    passenger : dict of str to numpy.ndarray
+        As :attr:`DrivenRun.signals` [m, rad, N, m/s^2]; accelerations in the passenger
+        frame (x posterior, z up).
+    t : numpy.ndarray
+        Sample times [s].
+    """
 
     car: vehicle.CarRun
     passenger: dict[str, np.ndarray]  # as DrivenRun.signals (accelerations in the passenger frame)
@@ -233,7 +362,23 @@ def run_scene(
     scene: Scene, road: road_mod.RoadProfile, *, speed: float, duration: float, on_step=None, **kw
 ) -> SceneRun:
     """Drive the scene over `road` (see :func:`vehicle.run` for the keywords); the static
-    equilibrium of car and passenger together is solved first."""
+    equilibrium of car and passenger together is solved first.
+
+    Parameters
+    ----------
+    scene : Scene
+    road : RoadProfile
+    speed : float
+        [m/s].
+    duration : float
+        [s].
+    on_step : callable, optional
+        Passed to :func:`vehicle.run`.
+
+    Returns
+    -------
+    SceneRun
+    """
     car = vehicle.run(
         road,
         speed=speed,
@@ -258,7 +403,26 @@ def run_scenes(
 ) -> list[SceneRun]:
     """One scene run per road, stepped together on `nthread` threads (``mujoco.rollout``
     with the native tyre callback, :func:`vehicle.run_many`); each equals
-    :func:`run_scene` with the same arguments bit for bit."""
+    :func:`run_scene` with the same arguments bit for bit.
+
+    Parameters
+    ----------
+    scene : Scene
+    roads : sequence of RoadProfile
+    speed : float
+        [m/s].
+    duration : float
+        [s].
+    steer : float, optional
+        Steering input, as :func:`vehicle.run_many`.
+    nthread : int, optional
+        Threads (default as :func:`vehicle.run_many`).
+
+    Returns
+    -------
+    list of SceneRun
+        One per road, in order.
+    """
     cars = vehicle.run_many(
         roads,
         speed=speed,
@@ -288,6 +452,23 @@ def seat_motion(car: vehicle.CarRun, seat: str = "rr") -> psg.SeatTrackInput:
     the chassis frame; W_s is its world-vertical and U_s its horizontal component along
     the heading (the passenger model's seat track moves in an inertial x-z plane), ω_p the
     chassis pitch rate (positive nose-down, about the chassis y axis, left).
+
+    Parameters
+    ----------
+    car : vehicle.CarRun
+        With ``cg_vel`` [m/s], ``angvel`` [rad/s] (chassis frame) and
+        ``chassis_rotation``.
+    seat : {"fl", "fr", "rl", "rr"}
+
+    Returns
+    -------
+    SeatTrackInput
+        W_s, U_s [m/s], omega_p [rad/s] on the car's samples.
+
+    Raises
+    ------
+    ParameterError
+        If the run holds no chassis rotation, or for an unknown seat.
     """
     r = seat_base_position(car.seats, seat)
     v_body = car.cg_vel + np.cross(car.angvel, r)
@@ -307,7 +488,20 @@ def seat_motion(car: vehicle.CarRun, seat: str = "rr") -> psg.SeatTrackInput:
 def run_one_way(
     pm: psg.PassengerModel, car: vehicle.CarRun, seat: str = "rr", **kw
 ) -> psg.DrivenRun:
-    """The dissertation's one-way mode: drive the passenger with a car run's seat motion."""
+    """The dissertation's one-way mode: drive the passenger with a car run's seat motion.
+
+    Parameters
+    ----------
+    pm : PassengerModel
+    car : vehicle.CarRun
+    seat : {"fl", "fr", "rl", "rr"}
+    **kw
+        Passed to :func:`ridecomfort_mj.passenger.drive`.
+
+    Returns
+    -------
+    DrivenRun
+    """
     return psg.drive(pm, seat_motion(car, seat), **kw)
 
 
@@ -316,6 +510,21 @@ def compare_modes(scene_run: SceneRun, one_way: psg.DrivenRun, *, t_start: float
 
     Returns ``{name: {"rms_scene", "rms_one_way", "rms_difference", "relative"}}`` [m, rad]
     over t >= `t_start` (after the start transient).
+
+    Parameters
+    ----------
+    scene_run : SceneRun
+        The two-way run.
+    one_way : DrivenRun
+        The one-way run (interpolated to the scene's samples).
+    t_start : float
+        Start of the compared window [s].
+
+    Returns
+    -------
+    dict
+        Per deflection: the r.m.s. of the mean-removed signal in each mode, the r.m.s. of
+        their difference [m or rad], and that difference relative to the scene's r.m.s.
     """
     out = {}
     t = scene_run.t
@@ -336,7 +545,20 @@ def compare_modes(scene_run: SceneRun, one_way: psg.DrivenRun, *, t_start: float
 
 
 def scene_meta(sc: Scene, road_spec: dict | None = None) -> dict:
-    """JSON-ready parameters that rebuild `sc` (see :func:`model_from_meta`)."""
+    """JSON-ready parameters that rebuild `sc` (see :func:`model_from_meta`).
+
+    Parameters
+    ----------
+    sc : Scene
+    road_spec : dict, optional
+        The road's :func:`ridecomfort_mj.road.make` arguments.
+
+    Returns
+    -------
+    dict
+        Passenger and vehicle parameters, seat positions, seat, road, ``timestep`` [s],
+        the passenger prefix and the joints to magnify when rendering.
+    """
     return {
         "passenger_parameters": sc.pm.params,
         "vehicle_parameters": sc.vparams,
@@ -350,7 +572,18 @@ def scene_meta(sc: Scene, road_spec: dict | None = None) -> dict:
 
 
 def model_from_meta(meta: dict) -> mujoco.MjModel:
-    """Rebuild a scene model (with its road height field) from :func:`scene_meta` output."""
+    """Rebuild a scene model (with its road height field) from :func:`scene_meta` output.
+
+    Parameters
+    ----------
+    meta : dict
+        As :func:`scene_meta` wrote it.
+
+    Returns
+    -------
+    mujoco.MjModel
+        The visual scene (the passenger loaded with :func:`passenger.load`, > 1 s).
+    """
     pp = dataclass_from_dict(psg.PassengerParameters, meta.get("passenger_parameters") or {})
     vp = dataclass_from_dict(vehicle.VehicleParameters, meta.get("vehicle_parameters") or {})
     st = dataclass_from_dict(vehicle.SeatTrackPositions, meta.get("seat_track_positions") or {})
@@ -370,7 +603,25 @@ def save_scene_run(
     label: str | None = None,
     signals: dict | None = None,
 ):
-    """Save a scene run for ``ridecomfort render`` (kind "scene": car and passenger views)."""
+    """Save a scene run for ``ridecomfort render`` (kind "scene": car and passenger views).
+
+    Parameters
+    ----------
+    directory : str or pathlib.Path
+        The run directory (written whole or not at all).
+    sc : Scene
+    run : SceneRun
+    road_spec : dict, optional
+        The road's :func:`ridecomfort_mj.road.make` arguments.
+    label : str, optional
+    signals : dict, optional
+        Signals to store (default ``run.passenger``).
+
+    Returns
+    -------
+    pathlib.Path
+        The run's directory.
+    """
     meta = scene_meta(sc, road_spec)
     if label is not None:
         meta["label"] = label
@@ -390,7 +641,32 @@ def save_scene_run(
 
 def road_from_meta(road_meta: dict, where) -> road_mod.RoadProfile:
     """The road of a run's ``meta.road`` (the arguments of :func:`ridecomfort_mj.road.make`,
-    with the optional ISO 8608 ``coherence``)."""
+    with the optional ISO 8608 ``coherence``).
+
+    Parameters
+    ----------
+    road_meta : dict
+        ``{"spec", "length" [m], "seed"[, "coherence"]}``.
+    where : object
+        Names the run in the error message.
+
+    Returns
+    -------
+    RoadProfile
+
+    Raises
+    ------
+    ParameterError
+        If ``spec`` or ``length`` is missing (or as :func:`ridecomfort_mj.road.make`).
+
+    Examples
+    --------
+    >>> from ridecomfort_mj.scene import road_from_meta
+    >>> road_from_meta({"length": 100.0}, "run.npz")
+    Traceback (most recent call last):
+    ...
+    ridecomfort_mj.errors.ParameterError: run.npz: meta.road needs 'spec' and ..., missing 'spec'
+    """
     try:
         kw = {"coherence": road_meta["coherence"]} if road_meta.get("coherence") else {}
         return road_mod.make(
@@ -403,7 +679,24 @@ def road_from_meta(road_meta: dict, where) -> road_mod.RoadProfile:
 
 
 def vehicle_parameters_of(meta: dict) -> vehicle.VehicleParameters:
-    """The vehicle parameters a run's meta names (Table 13 if absent)."""
+    """The vehicle parameters a run's meta names (Table 13 if absent).
+
+    Parameters
+    ----------
+    meta : dict
+        A run's meta (``vehicle_parameters`` is read).
+
+    Returns
+    -------
+    vehicle.VehicleParameters
+
+    Examples
+    --------
+    >>> from ridecomfort_mj import vehicle
+    >>> from ridecomfort_mj.scene import vehicle_parameters_of
+    >>> vehicle_parameters_of({}) == vehicle.VehicleParameters()
+    True
+    """
     return dataclass_from_dict(vehicle.VehicleParameters, meta.get("vehicle_parameters") or {})
 
 
@@ -420,7 +713,26 @@ def save_car_run(
     ``road_spec``: ``{"spec", "length", "seed"[, "coherence"]}`` (what
     :func:`ridecomfort_mj.road.make` took) so the rendered road is the one driven over.
     The first sample (the static equilibrium the run starts from) is the reference of the
-    car view's magnification."""
+    car view's magnification.
+
+    Parameters
+    ----------
+    directory : str or pathlib.Path
+    car : vehicle.CarRun
+    road_spec : dict, optional
+    label : str, optional
+    signals : dict, optional
+
+    Returns
+    -------
+    pathlib.Path
+        The run's directory.
+
+    Raises
+    ------
+    ParameterError
+        If the run holds no qpos.
+    """
     if car.qpos is None:
         raise ParameterError("the car run holds no qpos; run it with vehicle.run")
     meta = {
@@ -457,6 +769,27 @@ def one_way_scene_qpos(
 
     ``driven.qpos[k]`` is the state after step k; it is realigned to the car's sample
     times (row 0: the passenger's static equilibrium), as ``save_passenger_run`` does.
+
+    Parameters
+    ----------
+    sc : Scene
+        The scene of the same passenger, vehicle and seat.
+    car : vehicle.CarRun
+        The car-alone run (with ``qpos``).
+    pm : PassengerModel
+        The passenger with its equilibrium.
+    driven : DrivenRun
+        The one-way passenger run, stepped at a divisor of the car's sample interval.
+
+    Returns
+    -------
+    numpy.ndarray, shape (n, sc.model.nq)
+
+    Raises
+    ------
+    ParameterError
+        Without the car's qpos or the passenger's equilibrium, or if the car's interval is
+        not a whole multiple of the passenger's step.
     """
     if car.qpos is None or pm.equilibrium is None:
         raise ParameterError("a one-way scene needs the car's qpos and the passenger's equilibrium")
@@ -507,7 +840,24 @@ def save_one_way_run(
 ):
     """Save a one-way run (car alone, then the passenger driven by its seat motion) as a
     scene run for ``ridecomfort render``: :func:`one_way_scene_qpos` on the scene model
-    of the same passenger, vehicle and seat; ``meta.coupling`` = "one-way"."""
+    of the same passenger, vehicle and seat; ``meta.coupling`` = "one-way".
+
+    Parameters
+    ----------
+    directory : str or pathlib.Path
+    pm : PassengerModel
+    car : vehicle.CarRun
+    driven : DrivenRun
+    seat : {"fl", "fr", "rl", "rr"}
+    road_spec : dict, optional
+    label : str, optional
+    signals : dict, optional
+
+    Returns
+    -------
+    pathlib.Path
+        The run's directory.
+    """
     sc = build_scene(pm, vparams=car.params, seats=car.seats, seat=seat, visual=False)
     q = one_way_scene_qpos(sc, car, pm, driven)
     meta = scene_meta(sc, road_spec)
@@ -536,10 +886,15 @@ def model_for_run(run: SavedRun, *, solve_equilibrium: bool = True):
         equilibrium solved, ~1 s, the model the run was simulated with). ``False`` builds
         the stress-free model (same kinematics and ``qpos`` layout, enough for rendering).
 
+    Returns
+    -------
+    mujoco.MjModel
+
     Raises
     ------
-    ValueError
-        The saved parameters cannot be rebuilt, or the model's ``nq`` differs from the run's.
+    ParameterError
+        (a ValueError) The saved parameters cannot be rebuilt, or the model's ``nq``
+        differs from the run's.
     """
     meta = run.meta
     if run.kind == "passenger":
