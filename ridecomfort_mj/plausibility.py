@@ -110,7 +110,13 @@ class Implausible:
     message: str
 
     def to_json(self) -> dict:
-        """The record as a JSON-ready dict (keys as the attributes; value/limit in unit)."""
+        """The record as a JSON-ready dict.
+
+        Returns
+        -------
+        dict
+            The six attributes by name (``value`` and ``limit`` in ``unit``).
+        """
         return {
             "name": self.name,
             "where": self.where,
