@@ -194,7 +194,8 @@ def read_seat_track_csv(path: str | Path) -> SeatTrackInput:
     --------
     >>> import pathlib, tempfile
     >>> from ridecomfort_mj.passenger.drive import read_seat_track_csv
-    >>> path = pathlib.Path(tempfile.mkdtemp()) / "track.csv"
+    >>> tmp = tempfile.TemporaryDirectory()
+    >>> path = pathlib.Path(tmp.name) / "track.csv"
     >>> _ = path.write_text("t,W_s,U_s,omega_p\\n0,0,20,0\\n0.001,0.01,20,0\\n")
     >>> u = read_seat_track_csv(path)
     >>> u.t.tolist(), u.W_s.tolist(), u.U_s.tolist()
@@ -204,6 +205,7 @@ def read_seat_track_csv(path: str | Path) -> SeatTrackInput:
     Traceback (most recent call last):
     ...
     ridecomfort_mj.errors.ParameterError: ...track.csv: missing column(s) omega_p; ...
+    >>> tmp.cleanup()
     """
     path = Path(path)
     with io.StringIO(inputs.read_text(path, "seat-track CSV"), newline="") as fh:
