@@ -469,6 +469,24 @@ def seat_motion(car: vehicle.CarRun, seat: str = "rr") -> psg.SeatTrackInput:
     ------
     ParameterError
         If the run holds no chassis rotation, or for an unknown seat.
+
+    Examples
+    --------
+    A level car pitching nose-down at 0.1 rad/s (about +y, left): the rear right seat
+    base, r = (-1.0186, -0.37, 0.05) m from the CG, rises at ω |r_x| = 0.10186 m/s and
+    moves forward at ω r_z = 0.005 m/s (v = ω × r):
+
+    >>> import numpy as np
+    >>> from types import SimpleNamespace
+    >>> from ridecomfort_mj import scene, vehicle
+    >>> n = 3
+    >>> car = SimpleNamespace(
+    ...     t=np.linspace(0.0, 1.0, n), seats=vehicle.SeatTrackPositions(),
+    ...     cg_vel=np.zeros((n, 3)), angvel=np.tile([0.0, 0.1, 0.0], (n, 1)),
+    ...     chassis_rotation=np.tile(np.eye(3), (n, 1, 1)))
+    >>> u = scene.seat_motion(car, "rr")
+    >>> u.W_s.round(6).tolist(), u.U_s.round(6).tolist(), u.omega_p.tolist()
+    ([0.10186, 0.10186, 0.10186], [0.005, 0.005, 0.005], [0.1, 0.1, 0.1])
     """
     r = seat_base_position(car.seats, seat)
     v_body = car.cg_vel + np.cross(car.angvel, r)
@@ -525,6 +543,22 @@ def compare_modes(scene_run: SceneRun, one_way: psg.DrivenRun, *, t_start: float
     dict
         Per deflection: the r.m.s. of the mean-removed signal in each mode, the r.m.s. of
         their difference [m or rad], and that difference relative to the scene's r.m.s.
+
+    Examples
+    --------
+    A one-way response 10 % smaller than the scene's: r.m.s. 1/√2 and 0.9/√2, the
+    difference 0.1/√2, relative 0.1:
+
+    >>> import numpy as np
+    >>> from types import SimpleNamespace
+    >>> from ridecomfort_mj import passenger, scene
+    >>> t = np.arange(0.0, 3.0, 1e-3)
+    >>> x = np.sin(2 * np.pi * 2.0 * t)
+    >>> two_way = SimpleNamespace(t=t, passenger={k: x for k in passenger.DEFLECTIONS})
+    >>> one_way = SimpleNamespace(t=t, signals={k: 0.9 * x for k in passenger.DEFLECTIONS})
+    >>> r = scene.compare_modes(two_way, one_way)["L5S1_axial"]
+    >>> round(r["rms_scene"], 4), round(r["rms_one_way"], 4), round(r["relative"], 6)
+    (0.7071, 0.6364, 0.1)
     """
     out = {}
     t = scene_run.t
