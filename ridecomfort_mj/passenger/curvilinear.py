@@ -252,6 +252,29 @@ class CurvilinearModel:
         ------
         EquilibriumError
             If the residual stays above `tol` after `max_iter` steps.
+
+        Examples
+        --------
+        The spec's formulation (forces along the CG-CG lines, at the interface points)
+        re-balances the chain's equilibrium (modified set, least energy) by at most 3 cm;
+        its first mode is 1.17 Hz against the chain's 1.79 Hz (the strut-like geometric
+        stiffness of the compressed discs, module docstring):
+
+        >>> import numpy as np
+        >>> from ridecomfort_mj.passenger import PassengerParameters, curvilinear
+        >>> from ridecomfort_mj.passenger.equilibrium import solve_equilibrium, solve_preload
+        >>> from ridecomfort_mj.passenger.mjcf import build_passenger_spec
+        >>> from ridecomfort_mj.passenger.model import PassengerModel
+        >>> p = PassengerParameters(stiffness_set="modified", equilibrium="least_energy")
+        >>> pre = solve_preload(p)
+        >>> m = build_passenger_spec(p, preload=pre).compile()
+        >>> pm = PassengerModel(m, p, solve_equilibrium(m, p), pre)
+        >>> c = curvilinear.from_passenger(pm)
+        >>> X = c.equilibrium()
+        >>> bool(np.abs(c.generalized_force(X)).max() < 1e-9), bool(np.abs(X).max() < 0.03)
+        (True, True)
+        >>> round(float(c.natural_frequencies(X)[0]), 2)
+        1.17
         """
         X = np.zeros(self.mass.size)
         for _ in range(max_iter):
