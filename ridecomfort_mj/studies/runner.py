@@ -136,7 +136,27 @@ KEY_HEX_DIGITS = 24  # 96 bits: collisions are not a concern for any study size
 
 
 def canonical_json(obj: Any) -> str:
-    """Canonical JSON (sorted keys, no whitespace, floats by repr) used for hashing."""
+    """Canonical JSON (sorted keys, no whitespace, floats by repr) used for hashing.
+
+    Parameters
+    ----------
+    obj : Any
+        A JSON-able tree (NumPy scalars and arrays are converted by ``json_default``).
+
+    Returns
+    -------
+    str
+        The one text of ``obj`` that does not depend on the order keys were inserted in.
+
+    Examples
+    --------
+    Key order does not change the text (so it does not change a run's key):
+
+    >>> canonical_json({"b": 1, "a": [1.5, None]})
+    '{"a":[1.5,null],"b":1}'
+    >>> canonical_json({"a": [1.5, None], "b": 1}) == canonical_json({"b": 1, "a": [1.5, None]})
+    True
+    """
     return json.dumps(
         obj, sort_keys=True, separators=(",", ":"), allow_nan=True, default=json_default
     )
@@ -144,13 +164,73 @@ def canonical_json(obj: Any) -> str:
 
 def run_seed(seed: int, index: int) -> int:
     """Seed of run `index` of a study seeded `seed`: ``SeedSequence(seed, spawn_key=(index,))``
-    reduced to a non-negative 63-bit integer (the i-th child of ``SeedSequence(seed).spawn``)."""
+    reduced to a non-negative 63-bit integer (the i-th child of ``SeedSequence(seed).spawn``).
+
+    Parameters
+    ----------
+    seed : int
+        The study's seed (non-negative).
+    index : int
+        The run's index in the study (0-based).
+
+    Returns
+    -------
+    int
+        The run's seed, in ``[0, 2**63)``; the same on every machine and worker.
+
+    Examples
+    --------
+    It is the ``index``-th child of the study's seed sequence, and runs differ:
+
+    >>> import numpy as np
+    >>> child = np.random.SeedSequence(7).spawn(3)[2]
+    >>> run_seed(7, 2) == int(child.generate_state(1, np.uint64)[0] >> np.uint64(1))
+    True
+    >>> run_seed(7, 0) != run_seed(7, 1)
+    True
+    >>> 0 <= run_seed(7, 2) < 2**63
+    True
+    """
     ss = np.random.SeedSequence(int(seed), spawn_key=(int(index),))
     return int(ss.generate_state(1, np.uint64)[0] >> np.uint64(1))
 
 
 def run_key(study: str, params: Mapping, index: int, seed: int, code: str) -> str:
-    """Hash naming a run's result file (see module docstring)."""
+    """Hash naming a run's result file (see module docstring).
+
+    The first :data:`KEY_HEX_DIGITS` hex digits of the SHA-256 of the :func:`canonical_json`
+    of ``{study, params, index, seed, code_version}``.
+
+    Parameters
+    ----------
+    study : str
+        The study's name.
+    params : Mapping
+        The study's parameters (JSON-able; key order does not matter).
+    index : int
+        The run's index in the study.
+    seed : int
+        The study's seed.
+    code : str
+        The code version (:func:`code_version`); a change of code gives new keys.
+
+    Returns
+    -------
+    str
+        ``KEY_HEX_DIGITS`` (24) lowercase hex digits.
+
+    Examples
+    --------
+    Deterministic, blind to key order, and changed by every input:
+
+    >>> k = run_key("standards", {"speed": 20.0, "road": "B"}, 3, 1, "0.1+abc")
+    >>> len(k), k == run_key("standards", {"road": "B", "speed": 20.0}, 3, 1, "0.1+abc")
+    (24, True)
+    >>> k == run_key("standards", {"speed": 20.0, "road": "B"}, 4, 1, "0.1+abc")
+    False
+    >>> k == run_key("standards", {"speed": 20.0, "road": "B"}, 3, 1, "0.1+abd")
+    False
+    """
     blob = canonical_json(
         {
             "study": study,
@@ -245,11 +325,13 @@ class RunResult:
     Attributes
     ----------
     index : int
+        The run's index in the study (0-based).
     seed : int
         The run's own seed (:func:`run_seed`).
     key : str
         Name of its file ``runs/<key>.json``.
     ok : bool
+        True if the run function returned a finite result.
     value : dict or None
         What the run function returned (None if it failed).
     error : str or None
@@ -272,7 +354,33 @@ class RunResult:
 
 @dataclass(frozen=True)
 class StudyResult:
-    """All runs of a study, ordered by index, with what was reused, computed, corrupted."""
+    """All runs of a study, ordered by index, with what was reused, computed, corrupted.
+
+    Attributes
+    ----------
+    name : str
+        The study's name (part of every run's key).
+    params : Mapping
+        The study's parameters as passed to every run function.
+    seed : int
+        The study's seed; run ``i`` is seeded :func:`run_seed` ``(seed, i)``.
+    n_runs : int
+        Number of runs asked for.
+    runs : tuple of RunResult
+        One per index, ordered by index.
+    code_version : str
+        :func:`code_version` of the code that computed the runs.
+    backend : str
+        ``"serial"``, ``"processes"`` or ``"dask"``.
+    workers : int
+        Number of workers used.
+    wall_s : float
+        Wall time of the whole call [s].
+    corrupted : tuple of str
+        Run files found unreadable or mismatched, and recomputed.
+    versions : dict
+        Versions of the libraries the runs depend on.
+    """
 
     name: str
     params: Mapping
@@ -535,7 +643,38 @@ def default_workers() -> int:
 def validate_backend(
     backend: str, workers: int | None, scheduler: str | None
 ) -> tuple[str, int | None]:
-    """Check the executor arguments; returns (backend, workers)."""
+    """Check the executor arguments; returns (backend, workers).
+
+    Parameters
+    ----------
+    backend : {"processes", "dask", "serial"}
+        The executor asked for.
+    workers : int or None
+        Number of workers (>= 1), or None for the backend's default.
+    scheduler : str or None
+        A Dask scheduler address (``tcp://``, ``tls://`` or ``inproc://``); it implies
+        ``backend="dask"`` (only ``"dask"`` or the default ``"processes"`` may be given).
+
+    Returns
+    -------
+    tuple of (str, int or None)
+        The backend to use and the workers as an ``int`` (or None).
+
+    Raises
+    ------
+    StudyInputError
+        An unknown backend, a malformed scheduler address, a scheduler with
+        ``backend="serial"``, or workers not an integer >= 1.
+
+    Examples
+    --------
+    >>> validate_backend("processes", 2, "tcp://127.0.0.1:8786")
+    ('dask', 2)
+    >>> validate_backend("threads", None, None)
+    Traceback (most recent call last):
+    ...
+    ridecomfort_mj.errors.StudyInputError: unknown backend 'threads'; allowed: ...
+    """
     if scheduler is not None:
         if not isinstance(scheduler, str) or not scheduler.startswith(
             ("tcp://", "tls://", "inproc://")
@@ -794,7 +933,27 @@ def _worker_code_version() -> str:
 
 
 def summary_stats(samples: Sequence[float]) -> dict:
-    """Mean, sample standard deviation (ddof=1), coefficient of variation [%], min, max, n."""
+    """Mean, sample standard deviation (ddof=1), coefficient of variation [%], min, max, n.
+
+    Parameters
+    ----------
+    samples : sequence of float
+        The samples (any unit; the result carries the same unit, ``cv_pct`` in [%]).
+
+    Returns
+    -------
+    dict
+        ``mean``, ``std`` (ddof=1; 0 for one sample), ``cv_pct`` (100 std/mean; None when
+        the mean is 0), ``min``, ``max``, ``n``; every value None (n 0) for no samples.
+
+    Examples
+    --------
+    >>> s = summary_stats([1.0, 2.0, 3.0])
+    >>> s["mean"], s["std"], s["cv_pct"], s["n"]
+    (2.0, 1.0, 50.0, 3)
+    >>> summary_stats([])["mean"] is None
+    True
+    """
     a = np.asarray(samples, float)
     if a.size == 0:
         return {"mean": None, "std": None, "cv_pct": None, "min": None, "max": None, "n": 0}
