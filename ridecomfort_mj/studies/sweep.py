@@ -606,7 +606,34 @@ def failure_lines(result: SweepResult, width: int = ERROR_LINE_WIDTH) -> list[st
 
 
 def parse_values(text: str, what: str) -> list[str]:
-    """Comma-separated tokens of `text` (empty ones dropped); StudyInputError if none."""
+    """Comma-separated tokens of `text` (empty ones dropped); StudyInputError if none.
+
+    Parameters
+    ----------
+    text : str
+        The option's value, e.g. ``"A, B,,C"``.
+    what : str
+        The option's name, quoted in the error.
+
+    Returns
+    -------
+    list of str
+        The stripped, non-empty tokens in order.
+
+    Raises
+    ------
+    StudyInputError
+        If `text` holds no token.
+
+    Examples
+    --------
+    >>> parse_values(" A, B,,C ", "--roads")
+    ['A', 'B', 'C']
+    >>> parse_values(" , ", "--roads")
+    Traceback (most recent call last):
+    ...
+    ridecomfort_mj.errors.StudyInputError: --roads has no values: ' , '
+    """
     vals = [v.strip() for v in text.split(",") if v.strip()]
     if not vals:
         raise StudyInputError(f"{what} has no values: {text!r}")
@@ -614,7 +641,46 @@ def parse_values(text: str, what: str) -> list[str]:
 
 
 def parse_range(text: str, what: str) -> list[float]:
-    """``start:stop:step`` (stop included when on the grid) or comma-separated numbers."""
+    """``start:stop:step`` (stop included when on the grid) or comma-separated numbers.
+
+    Parameters
+    ----------
+    text : str
+        ``start:stop:step`` (step > 0, stop >= start, at most 1000 values) or ``a,b,c``;
+        the numbers are in the unit of the option (e.g. [m/s] for a speed).
+    what : str
+        The option's name, quoted in the error.
+
+    Returns
+    -------
+    list of float
+        The values; a grid's values are ``start + i*step`` rounded to 12 decimals (so
+        ``0.1`` steps do not accumulate binary error), ``stop`` included when it lies on
+        the grid within 1e-9 of a step.
+
+    Raises
+    ------
+    StudyInputError
+        A malformed or non-finite range, step <= 0, stop < start, more than 1000 values,
+        or a list entry that is not a number.
+
+    Examples
+    --------
+    The stop is included when on the grid, and not otherwise:
+
+    >>> parse_range("10:30:10", "--speeds")
+    [10.0, 20.0, 30.0]
+    >>> parse_range("0:1:0.3", "--speeds")
+    [0.0, 0.3, 0.6, 0.9]
+    >>> parse_range("0.1:0.3:0.1", "--speeds")
+    [0.1, 0.2, 0.3]
+    >>> parse_range("5, 7.5", "--speeds")
+    [5.0, 7.5]
+    >>> parse_range("3:1:1", "--speeds")
+    Traceback (most recent call last):
+    ...
+    ridecomfort_mj.errors.StudyInputError: --speeds '3:1:1': needs step > 0 and stop >= start
+    """
     if ":" in text:
         parts = text.split(":")
         try:
@@ -643,7 +709,31 @@ def parse_range(text: str, what: str) -> list[float]:
 
 def parse_field_sweep(text: str) -> tuple[str, tuple[Any, ...]]:
     """``vehicle.total_mass=1200,1500`` or ``seat.cushion_stiffness=60 kN/m,80 kN/m`` ->
-    (name, values); numbers become floats, other tokens stay strings (with units)."""
+    (name, values); numbers become floats, other tokens stay strings (with units).
+
+    Parameters
+    ----------
+    text : str
+        ``GROUP.FIELD=V1,V2,...``; a bare number is in the field's SI unit, a token with a
+        unit (``60 kN/m``) is converted later, by the parameter layer.
+
+    Returns
+    -------
+    tuple of (str, tuple)
+        The field's dotted name and its values.
+
+    Raises
+    ------
+    StudyInputError
+        No ``=``, or no value after it.
+
+    Examples
+    --------
+    >>> parse_field_sweep("vehicle.total_mass=1200,1500")
+    ('vehicle.total_mass', (1200.0, 1500.0))
+    >>> parse_field_sweep("seat.cushion_stiffness=60 kN/m, 80 kN/m")
+    ('seat.cushion_stiffness', ('60 kN/m', '80 kN/m'))
+    """
     name, eq, rhs = text.partition("=")
     if not eq:
         raise StudyInputError(
