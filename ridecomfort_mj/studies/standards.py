@@ -84,7 +84,33 @@ VARIANTS = ("dissertation", "standard")
 
 @dataclass(frozen=True)
 class StandardsParameters:
-    """Conditions of the standards comparison (spec where stated, else assumed)."""
+    """Conditions of the standards comparison (spec where stated, else assumed).
+
+    Attributes
+    ----------
+    speed : float
+        Car speed [m/s]; 25, spec Section 3.12.
+    duration : float
+        Simulated time per car run [s]; assumed 10, as the weight study.
+    road_class : str
+        ISO 8608 class A..H of the base road before scaling.
+    seat : {"fl", "fr", "rl", "rr"}
+        Seat track rated; rear right, as spec Chapter 5.
+    variant : {"dissertation", "standard"}
+        The forms brought to the thresholds.
+    vdi_form : {"spectral", "line_sum"}
+        The reading of spec Eq. 79 in the dissertation variant.
+    rtol : float
+        Relative tolerance on the metric at its threshold [-], in [1e-6, 0.2]; assumed.
+    max_evaluations : int
+        Car runs per standard and road before giving up, in [2, 50].
+    arc : bool
+        Run the passenger at each threshold and record its ARC (Eq. 84).
+    passenger : str or dict
+        A preset name or PassengerParameters fields.
+    vehicle : dict or None
+        VehicleParameters fields; None = Table 13.
+    """
 
     speed: float = 25.0  #: m/s; spec Section 3.12 random-road run (U_0 = 25 m/s)
     duration: float = 10.0  #: s per run; assumed, as the weight study
@@ -142,6 +168,10 @@ class StandardsParameters:
 def readings(t: np.ndarray, acc: np.ndarray, vdi_form: str = DEFAULT_K_FORM) -> dict:
     """Every standard's reading of a seat acceleration, both variants, with interpretations.
 
+    Returns ``{"dissertation": {std: {"value", "interpretation"}}, "standard": {...},
+    "dissertation_vdi_forms": {"spectral": K, "line_sum": K}}`` with values in [m/s^2]
+    (ISO, BS) or [-] (VDI K).
+
     Parameters
     ----------
     t : (n,) array
@@ -180,7 +210,29 @@ def readings(t: np.ndarray, acc: np.ndarray, vdi_form: str = DEFAULT_K_FORM) -> 
 
 def interpret(standard: str, value: float) -> str:
     """Verbal interpretation: spec Table 14 (ISO 2631, BS 6841; overlapping bands joined
-    by ' / ') or Table 15 (VDI 2057)."""
+    by ' / ') or Table 15 (VDI 2057).
+
+    Parameters
+    ----------
+    standard : {"ISO2631", "BS6841", "VDI2057"}
+        The standard the value is read by.
+    value : float
+        The reading: a_net [m/s^2] (ISO, BS) or K [-] (VDI).
+
+    Returns
+    -------
+    str
+        The table's words for the band(s) holding `value`.
+
+    Examples
+    --------
+    Table 14's bands overlap between 0.5 and 0.63 m/s^2 (ISO 2631-1 Annex C):
+
+    >>> interpret("ISO2631", 0.2)
+    'not uncomfortable'
+    >>> interpret("ISO2631", 0.5)
+    'a little uncomfortable / fairly uncomfortable'
+    """
     from ridecomfort_mj.metrics import iso2631, vdi2057
 
     if standard == "VDI2057":
@@ -252,6 +304,47 @@ def find_threshold(
     e² per iteration, and once a sign change is known the iterate stays inside the
     bracket (bisection when the secant leaves it). Returns (x, f(x), evaluations).
     Raises RuntimeError if |f| > tol after `max_evaluations` new evaluations.
+
+    Parameters
+    ----------
+    f : callable
+        ``f(x) = log(metric(e^x) / threshold)`` [-], x the log of the amplitude scale s.
+    tol : float
+        Accept x when ``|f(x)| <= tol`` (``log1p(rtol)`` in the study) [-].
+    max_evaluations : int
+        New evaluations of `f` allowed before giving up.
+    start : sequence of (float, float)
+        Already known ``(x, f(x))`` pairs (shared between the standards of a road).
+
+    Returns
+    -------
+    tuple of (float, float, int)
+        The root x [-], f there [-], and the number of new evaluations.
+
+    Raises
+    ------
+    RuntimeError
+        If no x with ``|f| <= tol`` is found in `max_evaluations` new evaluations.
+
+    Examples
+    --------
+    A metric of degree 1 in s (a linear system), 0.6 s against a threshold of 1.2, has
+    its root at s = 2 and is found by the first step (f(0), then the slope-1 step):
+
+    >>> import math
+    >>> x, fx, n = find_threshold(
+    ...     lambda x: math.log(0.6 * math.exp(x) / 1.2), tol=1e-9, max_evaluations=5
+    ... )
+    >>> round(math.exp(x), 12), n
+    (2.0, 2)
+
+    Of degree 2 (0.3 s^2), the secant still reaches s = 2:
+
+    >>> x, fx, n = find_threshold(
+    ...     lambda x: math.log(0.3 * math.exp(2 * x) / 1.2), tol=1e-9, max_evaluations=8
+    ... )
+    >>> round(math.exp(x), 9)
+    2.0
     """
     pts = sorted(start, key=lambda p: abs(p[1]))
     n = 0
@@ -392,7 +485,67 @@ def summarize(result: runner.StudyResult, p: StandardsParameters) -> dict:
 @dataclass(frozen=True, eq=False)
 class StandardsResult(Result):
     """``standards.json``: Table 16, each standard brought to its threshold of discomfort
-    over the random roads, the others' readings there (with ``standards.md`` beside it)."""
+    over the random roads, the others' readings there (with ``standards.md`` beside it).
+
+    Every field is written under its own name in ``standards.json``.
+
+    Attributes
+    ----------
+    standards : tuple of str
+        ``("ISO2631", "BS6841", "VDI2057")``, the order of the rows.
+    thresholds : dict of str to float
+        Threshold of discomfort of each standard: 1.2 [m/s^2] for ISO 2631 and BS 6841
+        (a_net, spec Section 4.1.3), 4 [-] for the VDI 2057 K.
+    units : dict of str to str
+        Unit of each standard's reading (``"m/s^2"`` or ``"-"``).
+    variant : {"dissertation", "standard"}
+        The forms brought to the thresholds (module docstring).
+    vdi_form : {"spectral", "line_sum"}
+        The reading of spec Eq. 79 in the dissertation variant.
+    vdi_edition : str
+        Which VDI 2057 K and which reading of Eq. 78-79, in words.
+    rows : dict of str to dict
+        Table 16, one row per standard at its threshold: ``threshold``, ``unit``,
+        ``readings`` (each standard's :func:`~ridecomfort_mj.studies.runner.summary_stats`
+        over the roads [m/s^2 or -] with ``interpretation_of_mean`` (Tables 14, 15) and the
+        count of each ``interpretations`` label), ``readings_other_variant`` (the same in
+        the other variant), ``psd_scale`` (s^2 [-]), ``gd0_m3`` (the road's G_d(n0)
+        [m^3]), ``iso8608_class_of_mean``, ``arc_eq84`` (the passenger's ARC, Eq. 84
+        [s], if asked) and ``car_runs`` (evaluations per root).
+    n_runs : int
+        Roads asked for.
+    n_used : int
+        Roads that succeeded; every statistic is over these only.
+    failed_runs : list of dict
+        The roads that failed, with their error (never averaged in).
+    note : str
+        Whether the statistics cover every road.
+    acceleration : str
+        Which acceleration was rated (seat track, chassis frame; spec Eq. 73).
+    per_road : list of dict
+        Each road's record: ``road_seed``, the ``base`` readings at scale 1 and, per
+        standard, its ``thresholds`` record (``psd_scale``, ``amplitude_scale``,
+        ``log_ratio_at_root``, ``car_runs``, ``readings``, ``arc_eq84`` [s],
+        ``arc_eq84_per_second`` [-]).
+    complete : bool
+        True if every road asked for has a result (false after ``max_new_runs``).
+    missing_runs : list of int
+        Indices of the roads not yet run.
+    parameters : dict
+        The :class:`StandardsParameters` used (SI).
+    seed : int
+        The study seed.
+    provenance : dict
+        The runner's record (code version, backend, runs computed and reused).
+    versions : dict
+        Versions of the code and its dependencies.
+    wall_s_total : float
+        Wall time of the call [s].
+    command : str or None
+        The command line (set by the command).
+    parameter_files : dict or None
+        The parameter files used and their copies (set by the command).
+    """
 
     json_name: ClassVar[str] = "standards.json"
 
