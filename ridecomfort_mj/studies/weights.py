@@ -96,7 +96,31 @@ BATCH_SIZE = 8
 
 @dataclass(frozen=True)
 class WeightsParameters:
-    """Conditions of the weight study (see the module docstring for sources)."""
+    """Conditions of the weight study (see the module docstring for sources).
+
+    Attributes
+    ----------
+    speed : float
+        Car speed [m/s], in (0, 70]; 25, spec Section 3.12.
+    duration : float
+        Simulated time per run [s], in [1, 600]; assumed 10.
+    road_class : str
+        ISO 8608 class A..H; assumed B.
+    psd_scale : float
+        Multiplier on the class's G_d(n0) [-]; 1 = the class mean.
+    seat : {"fl", "fr", "rl", "rr"}
+        Seat track of the passenger; rear right, spec Chapter 5.
+    passenger : str or dict
+        A preset name or PassengerParameters fields.
+    vehicle : dict or None
+        VehicleParameters fields; None = Table 13.
+    neck_deflection : {"interface", "joint"}
+        Reading of the ARC neck terms' deflections.
+    stepper : {"auto", "rk4", "etd"}
+        Passenger stepper (module docstring).
+    timestep : float or None
+        ETD step [s]; None = :data:`ETD_TIMESTEP`.
+    """
 
     speed: float = 25.0  #: m/s; spec Section 3.12 random-road run (U_0 = 25 m/s)
     duration: float = 10.0  #: s per run; assumed (module docstring)
@@ -197,6 +221,40 @@ def scaled_iso8608(road_class: str, length: float, *, seed: int, psd_scale: floa
     :func:`ridecomfort_mj.road.iso8608` by sqrt(psd_scale) gives exactly the profile of
     G_d(n0) = psd_scale · G_d,class(n0) with the same phases: a continuous roughness scale
     (psd_scale = 4 is one ISO class up).
+
+    Parameters
+    ----------
+    road_class : str
+        ISO 8608 class A..H (case-insensitive).
+    length : float
+        Road length [m].
+    seed : int
+        Seed of the random phases (the same seed gives the same phases at every scale).
+    psd_scale : float
+        Multiplier on the class's G_d(n0) [-]; the heights scale by its square root.
+
+    Returns
+    -------
+    RoadProfile
+        The scaled profile, named with its G_d(n0) [m^3] and the ISO class that holds it.
+
+    Raises
+    ------
+    ParameterError
+        An unknown road class.
+
+    Examples
+    --------
+    Four times the PSD doubles every height, and class B's G_d(n0) = 64e-6 m^3 (ISO 8608)
+    becomes 256e-6 m^3, class C's:
+
+    >>> import numpy as np
+    >>> a = scaled_iso8608("B", 50.0, seed=1)
+    >>> b = scaled_iso8608("B", 50.0, seed=1, psd_scale=4.0)
+    >>> bool(np.allclose(b.z_left, 2 * a.z_left))
+    True
+    >>> b.name
+    'ISO 8608 class B x 4 (G_d(n0) = 0.000256 m^3, class C), seed 1'
     """
     road_class = road_mod.road_name(road_class, road_mod.ISO8608_CLASSES, what="road class")
     base = road_mod.iso8608(road_class, length, seed=seed)
@@ -551,7 +609,44 @@ def pending_runs(
 
 
 def summarize(result: runner.StudyResult) -> dict:
-    """Statistics of the weights over the successful runs (the Table 17 layout)."""
+    """Statistics of the weights over the successful runs (the Table 17 layout).
+
+    Parameters
+    ----------
+    result : StudyResult
+        The runner's result; each successful run's value holds ``energies`` (E*_i, Eq. 82
+        [s]), ``weights`` (w_i = E*_i / min_j E*_j, Eq. 83 [-]) and ``min_energy_term``.
+
+    Returns
+    -------
+    dict
+        The fields of :class:`WeightsResult` that depend on the runs only (``terms``,
+        ``mean``, ``std``, ``cv_pct``, ``min_energy_term_counts``, ``n_runs``,
+        ``n_used``, ``failed_runs``, ``note``, ``weights_stats``,
+        ``relative_to_L5S1_axial``, ``energies_stats``, ``q0``, ``neck_deflection``,
+        ``per_run``).
+
+    Examples
+    --------
+    Two toy runs whose energies are E*_i = c (i + 1), i the term's index: the minimum is
+    the first term in both, so every weight is i + 1 whatever c, with zero spread:
+
+    >>> from ridecomfort_mj.metrics import arc
+    >>> from ridecomfort_mj.studies import runner
+    >>> def toy(index, c):
+    ...     e = {k: c * (i + 1) for i, k in enumerate(arc.ARC_TERMS_9)}
+    ...     w, k_min = arc.arc_weights(e)
+    ...     value = {"energies": e, "weights": w, "min_energy_term": k_min}
+    ...     return runner.RunResult(index, 0, "k", True, value, None, 0.0, False)
+    >>> res = runner.StudyResult(
+    ...     "weights", {}, 0, 2, (toy(0, 1.0), toy(1, 3.0)), "code", "serial", 1, 0.0
+    ... )
+    >>> s = summarize(res)
+    >>> s["mean"]
+    [1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0]
+    >>> s["std"][8], s["min_energy_term_counts"]["L5S1_axial"], s["n_used"]
+    (0.0, 2, 2)
+    """
     terms = list(arc.ARC_TERMS_9)
     vals = result.values()
     stats = {k: runner.summary_stats([v["weights"][k] for v in vals]) for k in terms}
@@ -619,6 +714,64 @@ class WeightsResult(Result):
 
     Statistics over the successful runs (Table 17 layout: one entry per ARC term of
     ``terms``); weights are ratios of energies (Eq. 83), dimensionless.
+
+    Every field is written under its own name in ``weights.json``.
+
+    Attributes
+    ----------
+    terms : list of str
+        The nine ARC terms (``arc.ARC_TERMS_9``), the order of ``mean``, ``std``, ``cv_pct``.
+    mean : list of float or None
+        Mean weight w_i = E*_i / min_j E*_j per term (Eq. 83) [-]; None with no run.
+    std : list of float or None
+        Sample standard deviation (ddof=1) of each weight [-].
+    cv_pct : list of float or None
+        Coefficient of variation of each weight [%].
+    min_energy_term_counts : dict of str to int
+        Per term, the runs in which its E*_i was the minimum (its weight 1).
+    n_runs : int
+        Runs asked for.
+    n_used : int
+        Runs that succeeded; every statistic is over these only.
+    failed_runs : list of dict
+        Index, seed and error of each failed run (never averaged in).
+    note : str
+        Whether the statistics cover every run.
+    weights_stats : dict of str to dict
+        Per term, :func:`~ridecomfort_mj.studies.runner.summary_stats` of w_i [-].
+    relative_to_L5S1_axial : dict
+        ``mean``, ``std``, ``cv_pct`` of E*_i / E*_L5S1_axial (Eq. 84's normalization,
+        w_aL5S1 = 1) [-], with ``eq84_printed`` the spec's printed weights.
+    energies_stats : dict of str to dict
+        Per term, the statistics of E*_i = ∫ q*_i² dt (Eq. 82) [s].
+    q0 : dict of str to float or None
+        The static deflections of Eq. 80 [m; rad for rotary terms], the same in every run.
+    neck_deflection : {"interface", "joint"} or None
+        The reading of the neck terms.
+    per_run : list of dict
+        Per successful run: index, seed, minimum term, weights [-], energies [s].
+    complete : bool
+        True if every run asked for has a result (false after ``max_new_runs``).
+    missing_runs : list of int
+        Indices of the runs not yet run.
+    parameters : dict
+        The :class:`WeightsParameters` used (SI), its stepper resolved.
+    seed : int
+        The study seed.
+    provenance : dict
+        The runner's record (code version, backend, runs computed and reused).
+    versions : dict
+        Versions of the code and its dependencies.
+    conditions : dict
+        The study's conditions and their sources (:data:`CONDITIONS`).
+    stepper : dict
+        The passenger stepper, its step ``timestep_s`` [s], how it was chosen and its check.
+    wall_s_total : float
+        Wall time of the call [s].
+    command : str or None
+        The command line (set by the command).
+    parameter_files : dict or None
+        The parameter files used and their copies (set by the command).
     """
 
     json_name: ClassVar[str] = "weights.json"
