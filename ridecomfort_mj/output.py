@@ -113,6 +113,53 @@ class ProgressBar:
     ``True`` never. With
     `close_at_end` the bar closes itself when ``done`` reaches ``total``; call
     :meth:`finish` (complete, then close) or :meth:`close` (where it stands) otherwise.
+
+    Parameters
+    ----------
+    desc : str
+        The label before the bar.
+    unit : str or None
+        What a count counts (``"run"``); None: the steps of one simulation.
+    duration : float, optional
+        Simulated time of one simulation [s]: its steps are shown as simulated seconds.
+    total : int, optional
+        Number of stages (:meth:`stage`).
+    parts : sequence of (str, float), optional
+        Named parts and their expected costs (weights >= 0, any unit).
+    file : file-like, optional
+        Where to draw (default stderr).
+    disable : bool or None
+        ``None`` draws on a terminal only, ``False`` always, ``True`` never.
+    close_at_end : bool
+        Close when ``done`` reaches ``total`` (counts).
+
+    Raises
+    ------
+    ValueError
+        A part's weight negative or not finite.
+
+    Examples
+    --------
+    Parts of costs 1 and 3: half of the second part is 1 + 1.5 = 2.5 of 4 done, and the
+    earlier part counts done:
+
+    >>> import io
+    >>> bar = ProgressBar("demo", parts=[("ride", 1.0), ("video", 3.0)], file=io.StringIO(),
+    ...                   disable=False)
+    >>> bar.part("video")(5, 10, "frames")
+    >>> bar.bar.n, bar.bar.total
+    (2.5, 4.0)
+    >>> bar.finish()
+
+    Counts: a failed run's message is written above the bar (by ``tqdm.write``, on
+    stdout, not on the bar's `file`), and the bar closes itself at the end:
+
+    >>> runs = ProgressBar("weights", file=io.StringIO(), disable=False)
+    >>> runs(1, 2, "run 0 failed: diverged")
+    run 0 failed: diverged
+    >>> runs(2, 2, "run 1")
+    >>> runs.bar is None
+    True
     """
 
     def __init__(
