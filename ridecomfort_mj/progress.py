@@ -40,7 +40,32 @@ STEP_INTERVAL = 500
 
 
 def check(progress) -> ProgressCallback | None:
-    """`progress` if it is None or callable; ParameterError for anything else (e.g. True)."""
+    """`progress` if it is None or callable; ParameterError for anything else (e.g. True).
+
+    Parameters
+    ----------
+    progress : callable, None or False
+        A ``progress(done, total, what)`` callable; None or False for no progress.
+
+    Returns
+    -------
+    callable or None
+        `progress`, or None for None and False.
+
+    Raises
+    ------
+    ParameterError
+        For anything else, True included (the library draws no bar itself).
+
+    Examples
+    --------
+    >>> check(False) is None, check(print) is print
+    (True, True)
+    >>> check(True)
+    Traceback (most recent call last):
+    ...
+    ridecomfort_mj.errors.ParameterError: progress must be None or a callable ...
+    """
     if progress is None or progress is False:
         return None
     if isinstance(progress, bool) or not callable(progress):
@@ -53,7 +78,25 @@ def check(progress) -> ProgressCallback | None:
 
 class Stages:
     """``say("stage")`` for a call made of `total` named stages: ``progress(k, total, stage)``
-    with k the number of stages started before this one."""
+    with k the number of stages started before this one.
+
+    Parameters
+    ----------
+    progress : callable or None
+        The caller's ``progress(done, total, what)`` (checked by :func:`check`).
+    total : int
+        Number of stages; ``done`` never exceeds it.
+
+    Examples
+    --------
+    Each stage reports the stages finished before it:
+
+    >>> calls = []
+    >>> say = Stages(lambda d, t, w: calls.append((d, t, w)), 2)
+    >>> say("passive run"); say("active run"); say("extra")
+    >>> calls
+    [(0, 2, 'passive run'), (1, 2, 'active run'), (2, 2, 'extra')]
+    """
 
     def __init__(self, progress: ProgressCallback | None, total: int):
         self.progress = check(progress)
