@@ -90,7 +90,36 @@ def _file_fields(kind: str) -> dict[str, dataclasses.Field]:
 def to_si(value: Any, field: dataclasses.Field, *, where: str = "") -> Any:
     """`value` of a file (a number in SI, or ``"<number> <unit>"``) in the field's SI unit.
 
-    Raises ParameterError naming the field for a bad type or a unit not allowed."""
+    Raises ParameterError naming the field for a bad type or a unit not allowed.
+
+    Parameters
+    ----------
+    value : float, int or str
+        A number (already in the field's SI unit) or ``"<number> <unit>"`` with a unit of
+        :data:`UNITS` for the field's SI unit; a string for a field with choices.
+    field : dataclasses.Field
+        A parameter field (its metadata name its SI ``unit``).
+    where : str
+        Prefix of the error message (the file).
+
+    Returns
+    -------
+    float or str
+        The value in the field's SI unit (the choice, for a field with choices).
+
+    Raises
+    ------
+    ParameterError
+        A boolean, a malformed string or a unit not allowed for the field.
+
+    Examples
+    --------
+    >>> import dataclasses
+    >>> from ridecomfort_mj.vehicle.parameters import VehicleParameters
+    >>> wheelbase = {f.name: f for f in dataclasses.fields(VehicleParameters)}["wheelbase"]
+    >>> to_si("2700 mm", wheelbase), to_si(2.7, wheelbase)
+    (2.7, 2.7)
+    """
     name = f"{where}{field.name}"
     unit = field.metadata["unit"]
     if field.metadata.get("choices"):
@@ -125,7 +154,38 @@ def apply_values(base, values: Mapping[str, Any], *, where: str = ""):
     """A copy of parameter dataclass `base` with `values` (file values, see :func:`to_si`).
 
     Every key must be a field of `base`'s class; each value is converted to SI and checked
-    against the field's range. Raises ParameterError naming the field."""
+    against the field's range. Raises ParameterError naming the field.
+
+    Parameters
+    ----------
+    base : dataclass instance
+        VehicleParameters, Seat or PassengerParameters.
+    values : mapping of str to value
+        Field name to a file value (see :func:`to_si`).
+    where : str
+        Prefix of the error messages (the file).
+
+    Returns
+    -------
+    dataclass instance
+        A copy of `base` with the values in SI.
+
+    Raises
+    ------
+    ParameterError
+        An unknown field (with the nearest name), a bad value or unit, or a value out of
+        the field's range.
+
+    Examples
+    --------
+    >>> from ridecomfort_mj.vehicle.parameters import VehicleParameters
+    >>> apply_values(VehicleParameters(), {"total_mass": "1.5 t"}).total_mass  # [kg]
+    1500.0
+    >>> apply_values(VehicleParameters(), {"total_mas": 1500})
+    Traceback (most recent call last):
+    ...
+    ridecomfort_mj.errors.ParameterError: unknown field 'total_mas' (did you mean 'total_mass'?)...
+    """
     fields = {f.name: f for f in param_fields(base)}
     changes = {}
     for key, raw in values.items():
@@ -219,7 +279,42 @@ def template(kind: str, values=None) -> str:
 
     `values` (an instance of the kind's dataclass, default the defaults) gives the values
     written; the comments always name the default. :func:`load_file` reads it back to an
-    equal object."""
+    equal object.
+
+    Parameters
+    ----------
+    kind : {"vehicle", "seat", "passenger"}
+        The file's kind.
+    values : dataclass instance, optional
+        The values written (SI; default the class defaults).
+
+    Returns
+    -------
+    str
+        The TOML text.
+
+    Raises
+    ------
+    ParameterError
+        An unknown kind.
+
+    Examples
+    --------
+    The round trip gives back an equal object (values in SI, the 20 deg backrest in rad):
+
+    >>> import math, tempfile
+    >>> from pathlib import Path
+    >>> from ridecomfort_mj.passenger.parameters import Seat
+    >>> seat = apply_values(Seat(), {"cushion_stiffness": "60 kN/m", "backrest_angle": "20 deg"})
+    >>> seat.cushion_stiffness, math.isclose(seat.backrest_angle, math.radians(20))
+    (60000.0, True)
+    >>> folder = Path(tempfile.mkdtemp())
+    >>> _ = (folder / "seat.toml").write_text(template("seat", seat))
+    >>> load_file(folder / "seat.toml", "seat") == seat
+    True
+    >>> import shutil
+    >>> shutil.rmtree(folder)
+    """
     cls = _kind_class(kind)
     obj = cls() if values is None else values
     lines = [
@@ -253,7 +348,25 @@ def template(kind: str, values=None) -> str:
 
 
 def as_record(obj) -> dict:
-    """``{field: {"value", "unit", "source"}}`` of a parameter dataclass (for result files)."""
+    """``{field: {"value", "unit", "source"}}`` of a parameter dataclass (for result files).
+
+    Parameters
+    ----------
+    obj : dataclass instance
+        VehicleParameters, Seat or PassengerParameters.
+
+    Returns
+    -------
+    dict
+        Per field its value (SI), SI unit and source (a table of the spec, or "assumed").
+
+    Examples
+    --------
+    >>> from ridecomfort_mj.vehicle.parameters import VehicleParameters
+    >>> r = as_record(VehicleParameters(total_mass=1500.0))["total_mass"]
+    >>> r["value"], r["unit"]
+    (1500.0, 'kg')
+    """
     return {i.name: {"value": i.value, "unit": i.unit, "source": i.source} for i in provenance(obj)}
 
 
