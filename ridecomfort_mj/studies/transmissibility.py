@@ -161,7 +161,34 @@ def _cpu_count() -> int:
 
 
 def peak(freqs: np.ndarray, H: np.ndarray) -> tuple[float, float]:
-    """(frequency [Hz], magnitude) of the largest |H|, refined by a parabola in log f."""
+    """(frequency [Hz], magnitude) of the largest |H|, refined by a parabola in log f.
+
+    Parameters
+    ----------
+    freqs : (n,) array
+        Increasing frequencies [Hz] (> 0).
+    H : (n,) array
+        A frequency response (complex or magnitude; its unit is kept).
+
+    Returns
+    -------
+    tuple of (float, float)
+        The peak's frequency [Hz] and |H| there; the grid point itself at an end of the
+        grid or where the parabola does not open downwards.
+
+    Examples
+    --------
+    A single-degree-of-freedom resonance H = 1 / (1 - r^2 + 2 i zeta r), r = f / f_n, peaks
+    at f_n sqrt(1 - 2 zeta^2) with |H| = 1 / (2 zeta sqrt(1 - zeta^2)): 4.950 Hz and 5.025
+    for f_n = 5 Hz and zeta = 0.1, found on a 200-point grid to within 0.1 %:
+
+    >>> import numpy as np
+    >>> f = np.geomspace(1.0, 20.0, 200)
+    >>> r = f / 5.0
+    >>> f_peak, h_peak = peak(f, 1.0 / (1.0 - r**2 + 2j * 0.1 * r))
+    >>> round(f_peak, 2), round(h_peak, 2)
+    (4.95, 5.02)
+    """
     mag = np.abs(H)
     i = int(np.argmax(mag))
     if 0 < i < mag.size - 1:
@@ -488,6 +515,36 @@ class TransmissibilityResult(Result):
     (:data:`PARTS`: ``transmissibility.json``, ``disc_responses.json``, ...), with the
     figures ``transmissibility.png``, ``apparent_mass.png``, ``disc_responses.png`` and
     ``heave_impulse.png``.
+
+    Each field is written under its own name in ``transmissibility_study.json`` and, merged
+    with ``meta``, as the part file named in :data:`PARTS`.
+
+    Attributes
+    ----------
+    transmissibility : dict
+        :func:`model_transmissibility` (part file ``transmissibility.json``): per channel
+        the transmissibility from the seat-track heave acceleration, ``magnitude`` [-] and
+        ``phase_deg`` [deg] over ``frequencies_hz`` [Hz], linear (with ``nonlinear`` check
+        points), its ``peak_frequency_hz`` [Hz] and ``peak_magnitude`` [-].
+    disc_responses : dict
+        :func:`disc_frequency_responses` (``disc_responses.json``): the non-dimensional
+        disc-deflection responses q/q_in [-] over ``frequencies_hz`` [Hz] (Eq. 40,
+        Figs. 15-17).
+    heave_impulse : dict
+        :func:`heave_impulse` (``heave_impulse.json``): time [s] and responses [m] to a
+        seat-heave impulse.
+    chain_vs_curvilinear : dict
+        :func:`chain_vs_curvilinear` (``chain_vs_curvilinear.json``): the joint chain's
+        disc deflections against the spec's curvilinear ones on a rough ride [m; rad].
+    equilibrium : dict
+        The static equilibrium (``equilibrium.json``): ``q0`` [m, rad], pad ``forces_N``
+        [N], ``residual`` [N], ``stiffness_eigenvalues_min``, ``timestep_s`` [s], the
+        method and preset.
+    validation : dict
+        :func:`validation` (``validation.json``): the peaks [Hz] and modes against the
+        published data, the vertical apparent mass and its ``peak_frequency_hz`` [Hz].
+    meta : dict
+        The passenger record, parameters and versions (merged into every part file).
     """
 
     json_name: ClassVar[str] = "transmissibility_study.json"
@@ -582,6 +639,12 @@ def run(
     Returns
     -------
     TransmissibilityResult
+        What ``transmissibility_study.json`` and the part files hold (not written).
+
+    Raises
+    ------
+    ParameterError
+        `n_nonlinear` < 2.
     """
     if n_nonlinear < 2:
         raise ParameterError(f"--n-nonlinear must be at least 2, got {n_nonlinear}")
