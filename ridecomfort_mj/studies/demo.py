@@ -41,7 +41,37 @@ from ridecomfort_mj.studies.simulate import seat_surface_channels
 
 @dataclass(frozen=True)
 class DemoConfig:
-    """The embedded default scenario (issue 6): 10 s at 25 m/s over ISO 8608 class A."""
+    """The embedded default scenario (issue 6): 10 s at 25 m/s over ISO 8608 class A.
+
+    Attributes
+    ----------
+    road : str
+        ISO 8608 road class.
+    speed : float
+        Car speed [m/s] (> 0).
+    duration : float
+        Simulated time [s] (> t_start + 1 s).
+    seed : int
+        Seed of the random road.
+    seat : {"fl", "fr", "rl", "rr"}
+        The passenger's seat track.
+    t_start : float
+        Ratings and ARC over t >= t_start [s] (skips the start transient; assumed 1 s).
+    passenger : str
+        Passenger preset (docs/passenger.md, "Presets").
+
+    Raises
+    ------
+    ParameterError
+        A speed not > 0 or a duration not > t_start + 1 s.
+
+    Examples
+    --------
+    >>> DemoConfig(duration=1.5)
+    Traceback (most recent call last):
+    ...
+    ridecomfort_mj.errors.ParameterError: duration must exceed t_start + 1 s = 2.0 s, got 1.5
+    """
 
     road: str = "A"
     speed: float = 25.0  # m/s
@@ -437,7 +467,33 @@ def _even(n: int) -> int:
 
 @dataclass(frozen=True, eq=False)
 class DemoRide(Result):
-    """The ratings of one ride (passive or active) at the seat surface over t >= t_start."""
+    """The ratings of one ride (passive or active) at the seat surface over t >= t_start.
+
+    Written under ``"passive"`` and ``"active"`` in ``summary.json``, each field under its
+    own name.
+
+    Attributes
+    ----------
+    a_w_rms : dict of str to float
+        ISO 2631-1 frequency-weighted r.m.s. per axis ``x`` (forward), ``y`` (left),
+        ``z`` (up) [m/s^2] (Wd, Wd, Wk).
+    a_v_comfort : float
+        ISO 2631-1 vibration total value for comfort [m/s^2].
+    comfort_reaction : list of str
+        ISO 2631-1 Annex C reactions for ``a_v_comfort`` (spec Table 14).
+    bs6841_vdv : float
+        BS 6841 vibration dose value [m/s^1.75].
+    vdi2057_k : float
+        VDI 2057:1987 K [-].
+    vdi2057_interpretation : str or None
+        Spec Table 15's words for ``vdi2057_k``.
+    absorbed_power_w : float
+        Absorbed power [W].
+    arc : float
+        The ARC of the passenger, Eq. 84 [s].
+    head_a_w_z : float
+        Head vertical acceleration, Wk-weighted r.m.s. [m/s^2].
+    """
 
     a_w_rms: dict[str, float] = value(unit="m/s^2", doc="ISO 2631-1 weighted, x fwd y left z up")
     a_v_comfort: float = value(unit="m/s^2", doc="ISO 2631-1 vibration total value")
@@ -456,7 +512,53 @@ class DemoResult(Result):
 
     The runs travel with the result (``runs``, never written to JSON): what
     :meth:`write_files` needs. A result read back with :meth:`from_json` has the numbers
-    only."""
+    only.
+
+    Every field is written under its own name in ``summary.json`` except ``unit_notes``
+    (key ``"units"``); ``video_note`` only when the videos were skipped.
+
+    Attributes
+    ----------
+    config : DemoConfig
+        The scenario (road, speed [m/s], duration [s], seed, seat, t_start [s], passenger).
+    passive, active : DemoRide
+        The ratings of the passive and the active (LQG) seat.
+    arc_passive, arc_active : float
+        The passenger's ARC, Eq. 84, over t >= t_start [s].
+    arc_reduction_pct : float
+        100 (1 - ARC active / ARC passive) [%]; positive = the active seat is better.
+    observer : Any
+        The Kalman observer's record (the scene loop's ``observer``).
+    design : Any
+        The LQR design's cost record (the scene loop's ``cost``).
+    comfort_change_pct : dict of str to float
+        Per reading of :data:`READINGS`, 100 (active - passive) / passive [%]; negative =
+        the active seat is better.
+    tradeoff : str
+        One sentence: the ARC change next to every reading's change (positive = worse).
+    peak_force_n, rms_force_n : dict of str to float
+        Peak and r.m.s. force of each actuator ``hip``, ``lumbar``, ``thorax`` [N].
+    peak_power_w : dict of str to float
+        Peak mechanical power of each actuator [W].
+    cg_heave_acc_rms : float
+        R.m.s. heave acceleration of the sprung mass's centre of gravity, passive run,
+        t >= t_start [m/s^2].
+    unit_notes : dict of str to str
+        What each unit means (JSON key ``"units"``).
+    videos : dict
+        Per video (``passenger``, ``car``): its file, frames, size [px] and rendering
+        options (empty without videos).
+    video_note : str or None
+        Why the videos were skipped (None: not skipped).
+    parameters : dict
+        The ``demo`` config, ``passenger``, ``vehicle`` and ``seat_tracks`` used (SI).
+    versions : dict of str to str
+        Versions of the code and its dependencies.
+    timings_s : dict of str to float
+        Wall time of each stage [s].
+    parameter_files : dict
+        The parameter files used and their copies.
+    """
 
     json_name: ClassVar[str] = "summary.json"
 
@@ -643,6 +745,12 @@ def study(
     Returns
     -------
     DemoResult
+        What ``summary.json`` holds, with the runs (and videos) for its other files.
+
+    Raises
+    ------
+    ParameterError
+        Bad parameters or video options.
     """
     part = part or (lambda name: None)
 
