@@ -183,6 +183,35 @@ class EvaluationResult(_FileResult):
     Typed fields are the headline numbers; ``extra`` holds ``seat_back``, ``feet``,
     ``seat`` (SEAT % and transmissibility per axis), ``point_a_v_comfort`` and
     ``third_octave`` as the file has always had them.
+
+    Every field is written under its own name in ``evaluation.json``; ``seat_pad``,
+    ``drive`` and ``plots`` are left out when None, the ``extra`` keys are written at the
+    top level, and ``figures`` and ``warning_lines`` are never written.
+
+    Attributes
+    ----------
+    record : dict
+        The record's source, window, channels and their units.
+    overall_a_v_comfort : float or None
+        ISO 2631-1 overall vibration total value of all locations [m/s^2].
+    overall_comfort_reaction : tuple of str
+        ISO 2631-1 Annex C reactions for it (spec Table 14).
+    plausibility_warnings : list of dict
+        The implausible values found (``strict`` makes them fail).
+    produced_by : dict
+        Command, versions and parameters (:meth:`EvaluateConfig.parameters`).
+    seat_pad : dict or None
+        Every metric of the seat pad (ISO 2631-1 a_w [m/s^2], VDV [m/s^1.75], ...).
+    drive : dict or None
+        The driven passenger: ``arc_eq84`` [s], disc deflections [m, rad], passenger.
+    plots : tuple of str or None
+        The figures' file names.
+    extra : dict or None
+        The file's keys not yet typed (``seat_back``, ``feet``, ``seat``, ...).
+    figures : Any
+        Arrays for the figures (a fresh evaluation only; never written).
+    warning_lines : tuple of str
+        The plausibility warnings, one line each (never written).
     """
 
     json_name: ClassVar[str] = "evaluation.json"
@@ -245,7 +274,18 @@ class EvaluationResult(_FileResult):
 @dataclasses.dataclass(frozen=True, eq=False)
 class EvaluationTableResult(Result):
     """Several records: one :class:`EvaluationResult` each (in its sub-folder) and the
-    table of all of them (``table.json``, ``table.csv``, ``table.html``)."""
+    table of all of them (``table.json``, ``table.csv``, ``table.html``).
+
+    Attributes
+    ----------
+    columns : tuple of (str, str)
+        ``(column, unit)`` of the table (JSON ``columns``, as lists).
+    rows : list of dict
+        One row per record, column to value in the column's unit, with its ``folder``.
+    evaluations : dict of str to EvaluationResult
+        Sub-folder name to the record's result (written in its folder; not in
+        ``table.json``).
+    """
 
     json_name: ClassVar[str] = "table.json"
 
@@ -389,6 +429,13 @@ def evaluate(cfg: EvaluateConfig, *, progress=None) -> EvaluationResult | Evalua
     Returns
     -------
     EvaluationResult or EvaluationTableResult
+        The ratings (not written).
+
+    Raises
+    ------
+    ParameterError
+        A record that cannot be read or mapped, bad options, or (with ``strict``) a
+        plausibility warning.
     """
     recs = read_records(cfg)
     if len(cfg.files) == 1:
@@ -417,7 +464,42 @@ def evaluate(cfg: EvaluateConfig, *, progress=None) -> EvaluationResult | Evalua
 @dataclasses.dataclass(frozen=True, eq=False)
 class MetricsResult(_FileResult):
     """Every seat-pad metric of one CSV record (``metrics.json``); ``extra`` holds the
-    per-axis figures, the other standards and the other locations as the file has them."""
+    per-axis figures, the other standards and the other locations as the file has them.
+
+    Every field is written under its own name; ``a_v_comfort``, ``bs6841_vdv`` and
+    ``plots`` are left out when None, the ``extra`` keys are written at the top level.
+
+    Attributes
+    ----------
+    record : dict
+        The record's source, sampling rate [Hz], duration [s] and samples.
+    plausibility_warnings : list of dict
+        The implausible values found.
+    produced_by : dict
+        Command, versions and parameters.
+    a_v_comfort : float or None
+        ISO 2631-1 seat-pad vibration total value [m/s^2].
+    bs6841_vdv : float or None
+        BS 6841 seat-pad vibration dose value [m/s^1.75].
+    plots : tuple of str or None
+        The figures' file names.
+    extra : dict or None
+        The file's keys not yet typed.
+    figures : Any
+        ``(MeasuredRecord, measured.Evaluation)`` for the figures (never written).
+    warning_lines : tuple of str
+        The plausibility warnings, one line each (never written).
+
+    Examples
+    --------
+    A file's keys survive the round trip, the untyped ones through ``extra``:
+
+    >>> d = {"record": {"fs_hz": 100.0}, "plausibility_warnings": [], "produced_by": {},
+    ...      "a_v_comfort": 0.31, "iso2631_4": {"a_v": 0.2}}
+    >>> m = MetricsResult.from_dict(d)
+    >>> m.a_v_comfort, m.extra, m.to_dict() == d
+    (0.31, {'iso2631_4': {'a_v': 0.2}}, True)
+    """
 
     json_name: ClassVar[str] = "metrics.json"
 
@@ -483,6 +565,13 @@ def measure(
     Returns
     -------
     MetricsResult
+        The metrics (not written).
+
+    Raises
+    ------
+    ParameterError
+        A file that cannot be read as a record, bad options, or (with `strict`) a
+        plausibility warning.
     """
     record_evaluation.check_csv_file(path)
     kw: dict[str, Any] = dict(
