@@ -75,7 +75,25 @@ def _side(doc: str) -> dict:
 class FlatResult(Result):
     """A result whose JSON file has more keys than it types: the typed fields under their
     keys, then every other key of the file as it is (``other``); side fields are not
-    written. ``from_json(to_json())`` gives back the same typed fields and keys."""
+    written. ``from_json(to_json())`` gives back the same typed fields and keys.
+
+    Examples
+    --------
+    A field typed under another key, and a key it does not type, both round-trip:
+
+    >>> from ridecomfort_mj.results import value
+    >>> @dataclasses.dataclass(frozen=True, eq=False)
+    ... class Toy(FlatResult):
+    ...     speed: float = value(unit="m/s", key="speed_m_s")
+    ...     other: dict = dataclasses.field(default_factory=dict)
+    >>> r = Toy.from_json('{"speed_m_s": 25.0, "seat": "rr"}')
+    >>> r.speed, r.other
+    (25.0, {'seat': 'rr'})
+    >>> r.to_dict()
+    {'speed_m_s': 25.0, 'seat': 'rr'}
+    >>> Toy.from_json(r.to_json()) == r
+    True
+    """
 
     @classmethod
     def _json_fields(cls) -> list[dataclasses.Field]:
@@ -359,6 +377,81 @@ class ControlResult(FlatResult):
     delay crossover, the bump check, the effort budget's designs, the pads' contacts, the
     passenger record) is kept under its key in ``other``. Runs and the Fig. 40 data are
     side fields: a result read back from JSON has no figures and no report.
+
+    Reductions are 100 (passive - active) / passive [%] (positive = the active seat is
+    better); changes are the opposite sign, 100 (active - passive) / passive [%]
+    (positive = worse). Ratings and ARC are over the whole run.
+
+    Attributes
+    ----------
+    arc_passive, arc_active : float
+        ARC (Eq. 84) of the passive and the active seat [s].
+    arc_reduction : float
+        ARC reduction over the whole run [%] (JSON ``arc_reduction_pct``).
+    arc_reduction_5s : float
+        ARC reduction over the first 5 s [%] (JSON ``arc_reduction_pct_5s``; the window
+        actually used is ``other["arc_early_window_s"]`` [s]).
+    arc_reduction_by_direction : dict of str to float
+        Reduction of the summed L5S1 and L4L5 weighted energies per direction ``axial``,
+        ``shear``, ``rotary`` [%] (Fig. 44).
+    peak_power, rms_power : dict of str to float
+        Peak and r.m.s. |power| of each actuator ``hip``, ``lumbar``, ``thorax`` and of
+        their ``total`` [W] (JSON ``peak_power_w``, ``rms_power_w``).
+    peak_force, rms_force : dict of str to float
+        Peak and r.m.s. |force| of each actuator [N] (JSON ``peak_force_n``,
+        ``rms_force_n``).
+    iso_a_w_z_passive, iso_a_w_z_active : float
+        ISO 2631-1 Wk-weighted vertical r.m.s. on the seat surface [m/s^2].
+    comfort_change : dict of str to float
+        Change of every standard's reading, active against passive [%] (JSON
+        ``comfort_change_pct``; positive = worse).
+    observer : str
+        The Kalman observer (``"spec"``: the spec's; others are extensions).
+    design : str
+        The LQR cost: ``"arc"`` (the spec's Eq. 86-87, Table 18) or ``"comfort"`` (the ARC
+        plus ISO-weighted accelerations, beyond the spec).
+    observer_is_extension : bool
+        True when the observer is not the spec's.
+    R : float
+        LQR weight on the actuator forces [1/N^2] (JSON ``R_per_N2``; Table 18: 1e-4).
+    road : str
+        ISO 8608 class or ``"bump"``.
+    speed : float
+        Car speed [m/s] (JSON ``speed_m_s``).
+    duration : float
+        Simulated time [s] (JSON ``duration_s``).
+    seat : str
+        The passenger's seat track.
+    design_kind : {"discrete", "continuous"}
+        The linearization the design was made on.
+    linearize_time, design_time : float
+        Wall time of the linearization and of the design [s] (JSON ``linearize_time_s``,
+        ``design_time_s``).
+    real_time_factor_active, real_time_factor_passive : float
+        Simulated time over wall time of each run [-].
+    tyre_min_normal_force : float
+        Smallest tyre normal force of the car run [N] (JSON ``tyre_min_normal_force_n``).
+    tyre_contact_lost : bool
+        True if a tyre's normal force reached 0 N.
+    cg_heave_acc_peak : float
+        Peak |heave acceleration| of the sprung mass's centre of gravity [m/s^2] (JSON
+        ``cg_heave_acc_peak_m_s2``).
+    versions : dict
+        Versions of the code and its dependencies.
+    parameters : dict
+        The passenger's parameters (SI).
+    passenger_preset : str or None
+        The preset the passenger matches (None: custom).
+    command : str
+        The producing command.
+    parameter_files : dict or None
+        The parameter files used and their copies (set by the command).
+    other : dict
+        Every other key of ``control.json``, under its own key.
+    runs, linear_vs_nonlinear, linearization, frequency_response, passenger
+        Side fields (never in ``control.json``): the runs, Fig. 40's data, the contents of
+        ``linearization.json`` and ``frequency_response.json``, and the
+        PassengerParameters.
     """
 
     json_name: ClassVar[str] = "control.json"
@@ -529,6 +622,12 @@ def control(
     Returns
     -------
     ControlResult
+        What ``control.json`` holds, with the runs for the figures and the report.
+
+    Raises
+    ------
+    ParameterError
+        An unknown mode or road, or bad ride or design parameters.
     """
     progress = check(progress)
     pp = passenger if passenger is not None else PassengerParameters()
@@ -635,7 +734,43 @@ class ActuatorResult(Result):
     """``study actuator`` (Section 5.8, Fig. 54): ARC reduction against the actuator's pure
     delay, first-order Padé delay and first-order-lag break frequency, and the crossovers
     (where active becomes worse than passive) per observer input. ``actuator_summary.json``;
-    the rows alone also go to ``actuator.json``."""
+    the rows alone also go to ``actuator.json``.
+
+    Every field is written under its own name in ``actuator_summary.json``.
+
+    Attributes
+    ----------
+    arc_passive : float or None
+        ARC (Eq. 84) of the passive seat [s], the reference of every reduction.
+    observer : str
+        The Kalman observer.
+    delay : list of dict
+        Rows of the pure-delay sweep: ``delay_s`` [s], ``observer_input``,
+        ``arc_reduction_pct`` [%] (positive = active better).
+    pade : list of dict
+        Rows of the Padé-delay sweep: ``pade_delay_s`` [s], ...
+    bandwidth : list of dict
+        Rows of the first-order-lag sweep: ``bandwidth_hz`` [Hz], ...
+    crossovers : dict of str to dict
+        Per observer input, where active becomes worse than passive: ``delay_s``,
+        ``pade_delay_s`` [s], ``bandwidth_hz`` [Hz], and where the loop diverged
+        (``*_diverged_at_s`` [s], ``bandwidth_diverged_at_hz`` [Hz]); None when not
+        reached in the sweep.
+    failed_runs : list
+        The sweep points that failed.
+    study : Any
+        The study runner's provenance.
+    convention : str
+        How frequencies relate to delays and lags, in words (f = 1/T; lag corner
+        1/(2 pi tau)).
+    road : str
+        ISO 8608 class or ``"bump"``.
+    ride : dict
+        The arguments of :func:`ridecomfort_mj.studies.control.ride` (road, duration [s],
+        speed [m/s], seed, seat, vehicle_params) that rebuild the ride.
+    versions, parameters, passenger_preset, command, parameter_files
+        Provenance, as :class:`ControlResult`.
+    """
 
     json_name: ClassVar[str] = "actuator_summary.json"
 
@@ -754,7 +889,34 @@ def actuator(
 @dataclasses.dataclass(frozen=True, eq=False)
 class SweepResult(Result):
     """A sweep's rows and failed runs with their provenance (``study backrest``,
-    ``study limits``)."""
+    ``study limits``).
+
+    Every field is written under its own name (``backrest.json``, ``limits.json``).
+
+    Attributes
+    ----------
+    rows : list of dict
+        One per point: its coordinate (``backrest_angle_deg`` [deg], or ``force_limit_n``
+        [N] and ``push_only``), ``arc_passive`` and ``arc_active`` [s],
+        ``arc_reduction_pct`` [%] (positive = active better), ``diverged``.
+    road : str
+        ISO 8608 class or ``"bump"``.
+    ride : dict
+        The arguments of :func:`ridecomfort_mj.studies.control.ride` (road, duration [s],
+        speed [m/s], seed, seat, vehicle_params) that rebuild the ride.
+    failed_runs : list
+        The points that failed.
+    versions : dict
+        Versions of the code and its dependencies.
+    parameters : dict
+        The passenger's parameters (SI).
+    passenger_preset : str or None
+        The preset the passenger matches (None: custom).
+    command : str
+        The producing command.
+    parameter_files : dict or None
+        The parameter files used and their copies (set by the command).
+    """
 
     rows: list[dict[str, Any]] = value(doc="one per point; ARC in s, reductions in %")
     road: str = value()
