@@ -411,7 +411,67 @@ class SimulateResult(Result):
 
     The recorded runs travel with the result (``runs``, not written to JSON): what
     :meth:`write_files` and :meth:`plot` need. A result read back with :meth:`from_json`
-    has the numbers only."""
+    has the numbers only.
+
+    Every field is written under its own name in ``summary.json`` except ``unit_notes``
+    (key ``"units"``); ``passenger``, ``arc`` and ``plots`` are left out when None.
+    Corner dicts have the keys ``fl``, ``fr``, ``rl``, ``rr``.
+
+    Attributes
+    ----------
+    cg_heave_acc_rms : float
+        R.m.s. heave acceleration of the sprung mass's centre of gravity, chassis z, whole
+        run [m/s^2].
+    seat : {"fl", "fr", "rl", "rr"}
+        The seat track rated.
+    seat_track_acc_rms : dict of str to float
+        R.m.s. seat-track acceleration ``x``, ``y``, ``z`` in chassis axes, whole run
+        [m/s^2].
+    tyre_normal_force_min, tyre_normal_force_max : dict of str to float
+        Extreme tyre normal force per corner [N] (0 = contact lost).
+    suspension_travel_min, suspension_travel_max : dict of str to float
+        Extreme suspension travel per corner, compression from static equilibrium
+        positive [m].
+    yaw_rate_final : float
+        Yaw rate at the end [rad/s].
+    lateral_acc_final : float
+        Lateral acceleration at the end [m/s^2].
+    speed_final : float
+        Forward speed at the end [m/s].
+    unit_notes : dict of str to str
+        What each unit means (JSON key ``"units"``).
+    plausibility_warnings : list of dict
+        The implausible values found in the car and passenger runs.
+    road : str
+        The road's name (class, seed, coherence).
+    arguments : dict
+        The command's arguments as given (a library call: road, speed, duration, seed).
+    parameters : dict
+        The vehicle parameters (Table 13 or ``--vehicle``), SI.
+    parameter_files : dict
+        The parameter files used, their copies and their values.
+    seat_track_positions : dict
+        The seat tracks' positions in the chassis frame [m].
+    timestep : float
+        The car's integration step [s].
+    start_position : float
+        The car's starting position along the road [m].
+    versions : dict of str to str
+        Versions of the code and its dependencies.
+    mode : str
+        One of :data:`MODES`.
+    n_samples : int
+        Samples recorded.
+    passenger : dict or None
+        The passenger's r.m.s. disc deflections [m, rad] and accelerations [m/s^2], seat
+        contact forces [N], preset and pads (scene and one-way modes only).
+    comfort : dict
+        ISO 2631-1, BS 6841 and VDI 2057 readings over t >= 1 s (:func:`seat_comfort`).
+    arc : dict or None
+        The passenger's ARC, Eq. 84 [s] (with a passenger only).
+    plots : list of str or None
+        The plots' file names.
+    """
 
     json_name: ClassVar[str] = "summary.json"
     _optional: ClassVar[tuple[str, ...]] = ("passenger", "arc", "plots")
