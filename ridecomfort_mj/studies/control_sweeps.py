@@ -176,7 +176,35 @@ def _point_label(name: str, r: dict) -> str:
 @dataclass(frozen=True, eq=False)
 class ControlSweepResult(Result):
     """One of the issue-12 sweeps (``sweep_r``, ``sweep_preload``; the comfort sweep is
-    :class:`ComfortSweepResult`): ``<command>.json`` with these keys."""
+    :class:`ComfortSweepResult`): ``<command>.json`` with these keys.
+
+    Every field is written under its own name.
+
+    Attributes
+    ----------
+    rows : list of dict
+        One record per point, units in the keys (``_pct`` [%], ``_n`` [N], ``_w`` [W],
+        ``_s`` [s]; ``R`` [1/N^2], ``rho`` [s^4/m^2]): the ARC reduction (positive =
+        active better), the actuators' forces and powers, every standard's reading
+        passive and active, the observer's convergence, the bump check and the delay
+        crossover (the columns of :data:`COLUMNS`).
+    failed_runs : list
+        The points that failed, with their errors.
+    study : Any
+        The study runner's provenance (None: run in this process).
+    road : str
+        The road(s), comma-separated.
+    observer : str
+        The observer's sensor set.
+    versions : dict
+        Versions of the code and its dependencies.
+    parameters : dict
+        The passenger's parameters (SI).
+    passenger_preset : str or None
+        The preset the passenger matches (None: custom).
+    command : str
+        ``"study sweep_r"`` and so on; its last word names the files.
+    """
 
     rows: list[dict[str, Any]] = value(
         unit="", doc="one record per point; units in the keys (_pct %, _n N, _w W, _s s)"
@@ -228,7 +256,18 @@ class ControlSweepResult(Result):
 
 @dataclass(frozen=True, eq=False)
 class ComfortSweepResult(ControlSweepResult):
-    """``sweep_comfort.json``: the comfort-aware design's front and its recommendation."""
+    """``sweep_comfort.json``: the comfort-aware design's front and its recommendation.
+
+    Attributes
+    ----------
+    recommended : dict or None
+        The recommended point (``rho`` [s^4/m^2], ``comfort_weights``,
+        ``arc_reduction_pct`` [%], ...); None when no design meets the rule.
+    recommendation_rule : str
+        The rule, in words (:data:`RECOMMENDATION_RULE`).
+
+    The other attributes are :class:`ControlSweepResult`'s.
+    """
 
     recommended: dict[str, Any] | None = value(
         unit="", default=None, doc="rho [s^4/m^2], comfort_weights, arc_reduction_pct [%], ..."
@@ -302,6 +341,12 @@ def run(
     -------
     ControlSweepResult
         :class:`ComfortSweepResult` for ``"sweep_comfort"``.
+
+    Raises
+    ------
+    ParameterError
+        An unknown sweep, no values, or a value out of its range (R and preloads > 0, rho
+        >= 0 and finite).
     """
     if name not in KINDS:
         raise ParameterError(f"sweep {name!r}: allowed are {', '.join(KINDS)}")
