@@ -95,6 +95,27 @@ class EffortBudget:
         The force the observer is told in the delayed runs (Eq. 89: the command).
     rtol : float
         Bisection stops when the bracket's R ratio is at most 1 + rtol.
+
+    :meth:`to_json` writes ``mean_power_w`` under ``mean_abs_power_w`` and the road under
+    ``reference_road`` (``duration_s``, ``speed_m_s``), the delay under ``assumed_delay_s``.
+
+    Raises
+    ------
+    ParameterError
+        Neither budget set, a budget not > 0, a duration not > 0, a delay outside
+        0..0.5 s, an unknown observer input or road, or rtol outside (0, 1).
+
+    Examples
+    --------
+    A force budget alone: a run within it passes, a stronger or a diverged one does not:
+
+    >>> b = EffortBudget(peak_force_n=30.0, mean_power_w=None, robustness_roads=())
+    >>> b.meets({"peak_force_n": 25.0, "mean_abs_power_w": 5.0})
+    True
+    >>> b.meets({"peak_force_n": 31.0, "mean_abs_power_w": 0.1})
+    False
+    >>> b.meets({"peak_force_n": 1.0, "mean_abs_power_w": 0.1, "diverged": True})
+    False
     """
 
     peak_force_n: float | None = DEFAULT_PEAK_FORCE_N
@@ -761,7 +782,37 @@ class EffortSweepResult(Result):
     """``study sweep-effort``: the front of control at equal effort, per preset
     (:func:`effort_sweep`): ``sweep_effort.json``, ``sweep_effort.csv`` (one line per
     design, :func:`effort_csv`) and ``sweep_effort.png``
-    (:func:`ridecomfort_mj.plotting.effort.effort_front_figure`)."""
+    (:func:`ridecomfort_mj.plotting.effort.effort_front_figure`).
+
+    Every field is written under its own name in ``sweep_effort.json``.
+
+    Attributes
+    ----------
+    presets : dict of str to dict
+        Per preset: its ``rows`` (one per R, :func:`design_record`: ARC reduction [%],
+        ISO a_w,z change [%] (> 0 worse), per-actuator peak force [N], mean absolute and
+        peak power [W], the effort on the reference road, the smallest destabilising
+        delay [s]), ``passive_arc`` (Eq. 84 [s]) and,
+        with ``choose``, the budget's ``choice`` (``R_per_N2`` [1/N^2], the binding
+        limit, the design).
+    budget : dict
+        :meth:`EffortBudget.to_json`: the budget [N, W], its reference road, the assumed
+        delay [s] and the sources.
+    R_values : list of float
+        The control weights swept [1/N^2].
+    delays_s : list of float
+        The delay scan of the crossovers [s].
+    road : str
+        The budget's reference road (ISO 8608 class).
+    observer : str
+        The observer's sensor set.
+    command : str
+        ``"study sweep-effort"``.
+    versions : dict
+        Versions of the code and its dependencies.
+    parameters : dict
+        Per preset, its PassengerParameters (SI).
+    """
 
     json_name: ClassVar[str] = "sweep_effort.json"
 
@@ -836,6 +887,12 @@ def sweep_effort(
     Returns
     -------
     EffortSweepResult
+        What ``sweep_effort.json`` holds (not written).
+
+    Raises
+    ------
+    ParameterError
+        No preset, an unknown or repeated preset, or `max_delay` outside (0, 0.5] s.
     """
     if not (max_delay > 0 and max_delay <= 0.5):
         raise ParameterError(f"the delay scan must end in (0, 500] ms, got {1e3 * max_delay} ms")
