@@ -82,7 +82,30 @@ def disc_ranking(
 
 def chapter2_statements(ranking: dict) -> list[dict]:
     """Whether each statement of :data:`CHAPTER2_STATEMENTS` holds in `ranking`
-    (:func:`disc_ranking`), with the disc that does rank first."""
+    (:func:`disc_ranking`), with the disc that does rank first.
+
+    Parameters
+    ----------
+    ranking : dict
+        ``{"<input>_<direction>": {"order": [disc, ...], ...}}`` as :func:`disc_ranking`.
+
+    Returns
+    -------
+    list of dict
+        Per statement of Section 2.9: ``statement``, ``expected`` (the disc the spec
+        names), ``highest``, ``second``, ``holds``.
+
+    Examples
+    --------
+    A ranking with L4L5 first everywhere holds the one statement that names L4L5
+    (Fig. 15(a)) and none of the others:
+
+    >>> order = {"order": ["L4L5", "L5S1", "Neck"]}
+    >>> keys = {f"{i}_{d}" for i, d, _, _ in CHAPTER2_STATEMENTS}
+    >>> rows = chapter2_statements({k: order for k in keys})
+    >>> [r["holds"] for r in rows]
+    [True, False, False, False, False]
+    """
     rows = []
     for inp, direction, disc, where in CHAPTER2_STATEMENTS:
         order = ranking[f"{inp}_{direction}"]["order"]
@@ -269,7 +292,23 @@ def passengers(
 @dataclass(frozen=True, eq=False)
 class PresetsResult(Result):
     """``presets.json``: one :func:`preset_evidence` row per passenger (units in the
-    keys: ``_hz`` Hz, ``_N`` N, ``_s`` s; shares 0..1), with ``presets.md`` beside it."""
+    keys: ``_hz`` Hz, ``_N`` N, ``_s`` s; shares 0..1), with ``presets.md`` beside it.
+
+    Every field is written under its own name in ``presets.json``.
+
+    Attributes
+    ----------
+    rows : list of dict
+        One :func:`preset_evidence` row per passenger: ``preset``, the equilibrium, the
+        apparent-mass peak [Hz] and whether it lies in the published 4-6.5 Hz range, the
+        seat-heave transmissibility peaks [Hz] and |T| [-], the lowest modes, the
+        Chapter 2 statements (:func:`chapter2_statements`) and the seat contacts on each
+        road of :data:`ROADS`.
+    versions : dict
+        Versions of the code and its dependencies.
+    command : list of str or None
+        The command line (set by the command).
+    """
 
     json_name: ClassVar[str] = "presets.json"
 
@@ -308,6 +347,12 @@ def run(
     Returns
     -------
     PresetsResult
+        What ``presets.json`` holds (not written).
+
+    Raises
+    ------
+    ParameterError
+        `duration` not > 0, or a passenger that cannot be loaded.
     """
     if not (duration > 0):
         raise ParameterError(f"--duration must be > 0 s, got {duration}")
