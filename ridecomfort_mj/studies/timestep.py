@@ -56,7 +56,35 @@ ACC_BAND = (0.5, 80.0)
 
 @dataclasses.dataclass(frozen=True)
 class Convergence:
-    """One model at one step: the figures at h and h/4 and the largest relative change."""
+    """One model at one step: the figures at h and h/4 and the largest relative change.
+
+    Attributes
+    ----------
+    model : str
+        The model checked (car, scene, passenger, closed loop).
+    timestep : float
+        The step h checked [s].
+    reference_timestep : float
+        The reference step h/4 [s].
+    changes : dict of str to float
+        Per figure, its relative change between h and h/4 [-].
+    diverged : str or None
+        The DivergenceError message if a run diverged.
+
+    :meth:`to_json` writes them as ``timestep_s``, ``reference_timestep_s``, ``changes``
+    and ``diverged``, with ``worst_figure``, ``worst_change``, ``passes`` and
+    ``tolerance``.
+
+    Examples
+    --------
+    The step passes when its largest change is below :data:`TOLERANCE`:
+
+    >>> c = Convergence("car", 1e-3, 2.5e-4, {"acc_z": 0.2 * TOLERANCE, "travel": 0.5 * TOLERANCE})
+    >>> c.worst == ("travel", 0.5 * TOLERANCE), c.passes
+    (True, True)
+    >>> Convergence("car", 1e-3, 2.5e-4, {}, diverged="non-finite").worst
+    ('diverged', inf)
+    """
 
     model: str
     timestep: float  # h [s]
@@ -165,7 +193,35 @@ def car_convergence(
     seed: int = 0,
     t_start: float = 1.0,
 ) -> Convergence:
-    """The car alone at `timestep` and `timestep` / 4 (see the module docstring)."""
+    """The car alone at `timestep` and `timestep` / 4 (see the module docstring).
+
+    Parameters
+    ----------
+    timestep : float
+        The step h checked [s].
+    integrator : str
+        MuJoCo integrator of the car model.
+    duration : float
+        Simulated time of each run [s].
+    speed : float
+        Car speed [m/s].
+    road_class : str
+        ISO 8608 class of the road (seeded `seed`).
+    seed : int
+        Seed of the road.
+    t_start : float
+        Figures over t >= t_start [s] (skips the start transient).
+
+    Returns
+    -------
+    Convergence
+        The figures' relative changes between h and h/4 (:func:`car_figures`).
+
+    See Also
+    --------
+    scene_convergence, passenger_convergence, closed_loop_convergence : the same check
+        of the other models (same keywords where they apply).
+    """
     p = vehicle.VehicleParameters()
     rd = road.iso8608(road_class, vehicle.required_road_length(speed, duration, p), seed=seed)
     figs = []
