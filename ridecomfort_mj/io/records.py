@@ -88,7 +88,32 @@ MIN_WINDOW = 1.0
 
 
 def parse_window(text: str | None) -> tuple[float, float] | None:
-    """``"T0:T1"`` [s] (``--window``) as (t0, t1); an empty side is the record's end."""
+    """``"T0:T1"`` [s] (``--window``) as (t0, t1); an empty side is the record's end.
+
+    Parameters
+    ----------
+    text : str or None
+        ``"T0:T1"`` in seconds, either side may be empty; None for the whole record.
+
+    Returns
+    -------
+    tuple of (float, float) or None
+        (t0, t1) [s], ``-inf`` / ``inf`` for an empty side; None for None.
+
+    Raises
+    ------
+    ParameterError
+        No colon, a side that is not a number, or not T0 < T1.
+
+    Examples
+    --------
+    >>> parse_window("5:65"), parse_window("5:")
+    ((5.0, 65.0), (5.0, inf))
+    >>> parse_window("65:5")
+    Traceback (most recent call last):
+    ...
+    ridecomfort_mj.errors.ParameterError: --window '65:5': needs T0 < T1 [s]
+    """
     if text is None:
         return None
     a, sep, b = text.partition(":")
@@ -129,7 +154,36 @@ def _normalise_unit(unit: str) -> str:
 
 
 def unit_factor(channel: str, unit: str) -> float:
-    """Factor that turns `channel` samples in `unit` into SI; errors name the allowed units."""
+    """Factor that turns `channel` samples in `unit` into SI; errors name the allowed units.
+
+    Parameters
+    ----------
+    channel : str
+        A logical channel (``t``, ``ax``..``az`` linear, ``rx``..``rz`` angular, with a
+        location prefix such as ``back_``).
+    unit : str
+        The record's unit (``^``, ``²`` and blanks ignored; ``g`` and ``gal`` in any case).
+
+    Returns
+    -------
+    float
+        SI value per recorded unit: [s], [m/s^2] or [rad/s^2] per unit.
+
+    Raises
+    ------
+    ParameterError
+        A unit not known for the channel's kind (the message lists the allowed ones).
+
+    Examples
+    --------
+    Standard gravity (9.80665 m/s^2, the CGPM's value), milliseconds, and degrees:
+
+    >>> unit_factor("az", "g"), unit_factor("t", "ms")
+    (9.80665, 0.001)
+    >>> import math
+    >>> math.isclose(unit_factor("rx", "deg/s^2"), math.pi / 180)
+    True
+    """
     kind = unit_kind(channel)
     table = {"time": TIME_UNITS, "angular": ANGULAR_UNITS, "linear": LINEAR_UNITS}[kind]
     key = _normalise_unit(unit)
@@ -144,7 +198,34 @@ def unit_factor(channel: str, unit: str) -> float:
 
 
 def parse_assignments(text: str | None, what: str) -> dict[str, str]:
-    """Parse ``"a=X,b=Y"`` (``--map``, ``--units``) into ``{"a": "X", "b": "Y"}``."""
+    """Parse ``"a=X,b=Y"`` (``--map``, ``--units``) into ``{"a": "X", "b": "Y"}``.
+
+    Parameters
+    ----------
+    text : str or None
+        The option's value (empty items are skipped).
+    what : str
+        The option's name, quoted in the error.
+
+    Returns
+    -------
+    dict of str to str
+        The assignments, blanks stripped.
+
+    Raises
+    ------
+    ParameterError
+        An item that is not NAME=VALUE, or a name given twice.
+
+    Examples
+    --------
+    >>> parse_assignments("t=Time, az=SeatPad_Z,", "--map")
+    {'t': 'Time', 'az': 'SeatPad_Z'}
+    >>> parse_assignments("az=g,az=m/s^2", "--units")
+    Traceback (most recent call last):
+    ...
+    ridecomfort_mj.errors.ParameterError: --units: 'az' is given twice
+    """
     out: dict[str, str] = {}
     if not text:
         return out
@@ -335,7 +416,13 @@ class Record:
 
 
 def detect_format(path: str) -> str:
-    """The reader for `path` from its extension; errors name the known extensions."""
+    """The reader for `path` from its extension; errors name the known extensions.
+
+    Examples
+    --------
+    >>> detect_format("ride.MF4"), detect_format("log.txt")
+    ('mdf', 'csv')
+    """
     ext = os.path.splitext(path)[1].lower()
     if ext not in _EXTENSIONS:
         raise ParameterError(
@@ -723,6 +810,25 @@ def sampling_rate(t: np.ndarray) -> float:
     999.9999999999991 Hz, below a 1000 Hz requirement it meets. When an integer rate lies
     within what the stamps can resolve (twice their largest deviation from the straight
     line, over the span) the rate is that integer.
+
+    Parameters
+    ----------
+    t : (n,) array
+        Uniform time stamps [s], n >= 2.
+
+    Returns
+    -------
+    float
+        The sampling rate [Hz].
+
+    Examples
+    --------
+    Stamps printed to 1 ms give exactly 1000 Hz, where 1 / the median step does not:
+
+    >>> import numpy as np
+    >>> t = np.array([float(f"{k * 0.001:.3f}") for k in range(5001)])
+    >>> sampling_rate(t), bool(1.0 / np.median(np.diff(t)) < 1000.0)
+    (1000.0, True)
     """
     t = np.asarray(t, float)
     span = float(t[-1] - t[0])
@@ -757,7 +863,34 @@ TIME_UNIT_FIX = "write t in seconds, or give its unit to ridecomfort evaluate (-
 
 def rated_share(x: np.ndarray, fs: float, f_low: float = LOWEST_RATED_FREQUENCY) -> float:
     """Share of the variance of `x` (mean and linear trend removed) above `f_low` [Hz];
-    NaN if `x` does not vary."""
+    NaN if `x` does not vary.
+
+    Parameters
+    ----------
+    x : (n,) array
+        A channel's samples (any unit).
+    fs : float
+        Sampling rate [Hz].
+    f_low : float
+        The lowest frequency rated [Hz] (ISO 2631-1's Wf starts at 0.1 Hz).
+
+    Returns
+    -------
+    float
+        The share [-] in 0..1 (NaN for a constant or straight channel).
+
+    Examples
+    --------
+    A 5 Hz vibration lies above 0.1 Hz; the same record read with its time in ms as s
+    (5 Hz becomes 0.005 Hz; here a 0.02 Hz sine over 60 s) leaves little there:
+
+    >>> import numpy as np
+    >>> t = np.arange(0.0, 60.0, 0.01)
+    >>> round(rated_share(np.sin(2 * np.pi * 5.0 * t), 100.0), 3)
+    1.0
+    >>> bool(rated_share(np.sin(2 * np.pi * 0.02 * t), 100.0) < RATED_SHARE_MIN)
+    True
+    """
     x = np.asarray(x, float)
     k = np.arange(x.size, dtype=float)
     x = x - np.polyval(np.polyfit(k, x, 1), k)
