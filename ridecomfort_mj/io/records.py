@@ -317,7 +317,8 @@ class Record:
     t : ndarray, shape (n,)
         Time [s], starting where the record starts.
     fs : float
-        Sampling rate [Hz] (1 / median step).
+        Sampling rate [Hz] (:func:`sampling_rate`: the mean over the record, not 1 / the
+        median step).
     channels : dict
         Logical name -> samples [m/s² or rad/s²], each shape (n,).
     source : str
