@@ -99,6 +99,38 @@ def resolve_inside(directory: str | Path, name: str, what: str = "path") -> Path
     """`name` (from a run's meta) as a path inside `directory`, or RunFormatError.
 
     Refuses an absolute path and any path that, with symlinks resolved, leaves the folder.
+
+    Parameters
+    ----------
+    directory : path-like
+        The run folder.
+    name : str
+        A relative file name from the run's ``run.json``.
+    what : str
+        What the name is, quoted in the error.
+
+    Returns
+    -------
+    Path
+        The resolved path inside `directory`.
+
+    Raises
+    ------
+    RunFormatError
+        An empty or absolute name, or one that leaves the folder (``..``, a symlink).
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from pathlib import Path
+    >>> folder = Path(tempfile.mkdtemp())
+    >>> resolve_inside(folder, "road.csv") == folder.resolve() / "road.csv"
+    True
+    >>> resolve_inside(folder, "../elsewhere.csv", "road file")
+    Traceback (most recent call last):
+    ...
+    ridecomfort_mj.errors.RunFormatError: ...: meta road file '../elsewhere.csv' leaves the run ...
+    >>> folder.rmdir()
     """
     directory = Path(directory).resolve()
     if not isinstance(name, str) or not name or Path(name).is_absolute():
@@ -218,7 +250,32 @@ def save_run(
 
     Returns
     -------
-    Path of the directory.
+    Path
+        The directory.
+
+    Raises
+    ------
+    ParameterError
+        An unknown kind, inconsistent arrays, or meta that is not JSON-ready.
+
+    Examples
+    --------
+    The run reads back equal (see :func:`load_run`):
+
+    >>> import shutil, tempfile
+    >>> import numpy as np
+    >>> from pathlib import Path
+    >>> folder = Path(tempfile.mkdtemp())
+    >>> t = np.arange(3) * 0.01
+    >>> qpos = np.array([[0.0, 0.0], [1e-3, 0.0], [2e-3, 0.0]])
+    >>> path = save_run(folder / "run", kind="passenger", t=t, qpos=qpos,
+    ...                 signals={"acc_z": np.array([0.0, 1.0, 2.0])}, meta={"note": "toy"})
+    >>> sorted(p.name for p in path.iterdir())
+    ['run.json', 'run.npz']
+    >>> run = load_run(path)
+    >>> run.kind, bool(np.array_equal(run.qpos, qpos)), run.meta, round(run.duration, 12)
+    ('passenger', True, {'note': 'toy'}, 0.02)
+    >>> shutil.rmtree(folder)
     """
     if kind not in KINDS:
         raise ParameterError(f"unknown run kind {kind!r}; allowed: {', '.join(KINDS)}")
@@ -400,8 +457,36 @@ def load_run(directory: str | Path) -> SavedRun:
 def dataclass_from_dict(cls, data: Mapping[str, Any]):
     """Rebuild a (nested) frozen parameter dataclass from ``dataclasses.asdict`` output.
 
-    Unknown keys raise ValueError naming them and the known fields; missing keys take the
-    dataclass defaults. Lists become tuples where the field default is a tuple.
+    Unknown keys raise ParameterError (a ValueError) naming them and the known fields;
+    missing keys take the dataclass defaults. A nested dataclass field is rebuilt from its
+    dict; every other list becomes a tuple.
+
+    Parameters
+    ----------
+    cls : type
+        A dataclass.
+    data : mapping
+        Its fields as ``dataclasses.asdict`` (or JSON) gives them.
+
+    Returns
+    -------
+    cls
+        The rebuilt instance (its own checks run).
+
+    Raises
+    ------
+    ParameterError
+        `data` not a mapping, or an unknown key.
+
+    Examples
+    --------
+    >>> import dataclasses
+    >>> @dataclasses.dataclass(frozen=True)
+    ... class Pad:
+    ...     stiffness: float = 5e4  # [N/m]
+    ...     size: tuple = (0.1, 0.2)  # [m]
+    >>> dataclass_from_dict(Pad, {"size": [0.3, 0.4]})
+    Pad(stiffness=50000.0, size=(0.3, 0.4))
     """
     if not isinstance(data, Mapping):
         raise ParameterError(f"{cls.__name__}: expected a JSON object, got {type(data).__name__}")
