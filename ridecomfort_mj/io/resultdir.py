@@ -356,6 +356,29 @@ def result_folder(
     ------
     ParameterError
         From :func:`check_out_dir`; :class:`OutputBusyError` if the folder is locked.
+
+    Examples
+    --------
+    A failed run leaves the earlier result whole; a finished one is listed in its manifest,
+    which :func:`verify` checks, and a file added by hand is foreign:
+
+    >>> import shutil, tempfile
+    >>> from pathlib import Path
+    >>> out = Path(tempfile.mkdtemp()) / "result"
+    >>> with result_folder(out, command=["demo"]) as stage:
+    ...     _ = (stage / "summary.json").write_text("{}")
+    >>> try:
+    ...     with result_folder(out, command=["demo"]) as stage:
+    ...         _ = (stage / "summary.json").write_text('{"half": ')
+    ...         raise RuntimeError("diverged")
+    ... except RuntimeError:
+    ...     pass
+    >>> (out / "summary.json").read_text(), sorted(verify(out)["files"])
+    ('{}', ['summary.json'])
+    >>> _ = (out / "notes.txt").write_text("mine")
+    >>> foreign_files(out)
+    ['notes.txt']
+    >>> shutil.rmtree(out.parent)
     """
     path = check_out_dir(out, force=force, legacy=legacy)
     with locked(path):
