@@ -63,7 +63,13 @@ CAR_NOTES = {
 
 
 def passenger_unit(name: str) -> str:
-    """SI unit of a passenger signal name (``passenger.DrivenRun.signals`` keys)."""
+    """SI unit of a passenger signal name (``passenger.DrivenRun.signals`` keys).
+
+    Examples
+    --------
+    >>> [passenger_unit(n) for n in ("force_cushion", "acc_head_z", "L5S1_rotary", "L5S1_axial")]
+    ['N', 'm/s^2', 'rad', 'm']
+    """
     if name.startswith("force_"):
         return "N"
     if name.startswith("acc_"):
@@ -163,7 +169,42 @@ def to_dataframe(run, passenger=None):
 def write_signals(
     path: str | os.PathLike, table: Mapping[str, np.ndarray], fmt: str = "csv"
 ) -> str:
-    """Write a table as CSV (header of column names, ``%.9g``) or Parquet; returns the path."""
+    """Write a table as CSV (header of column names, ``%.9g``) or Parquet; returns the path.
+
+    Parameters
+    ----------
+    path : path-like
+        The file (written atomically).
+    table : mapping of str to (n,) array
+        Columns ``"name [unit]"`` (:func:`signal_table`), all of one length.
+    fmt : {"csv", "parquet"}
+        The format (Parquet needs pandas and pyarrow).
+
+    Returns
+    -------
+    str
+        `path`.
+
+    Raises
+    ------
+    ParameterError
+        An unknown format, or Parquet without pandas/pyarrow.
+
+    Examples
+    --------
+    Nine significant digits keep a float's value to 1e-9 relative:
+
+    >>> import shutil, tempfile
+    >>> import numpy as np
+    >>> from pathlib import Path
+    >>> folder = Path(tempfile.mkdtemp())
+    >>> table = {"t [s]": np.array([0.0, 0.001]), "az [m/s^2]": np.array([1 / 3, -2.0])}
+    >>> print(Path(write_signals(folder / "s.csv", table)).read_text(), end="")
+    t [s],az [m/s^2]
+    0,0.333333333
+    0.001,-2
+    >>> shutil.rmtree(folder)
+    """
     path = os.fspath(path)
     names = list(table)
     if fmt == "csv":
@@ -190,7 +231,15 @@ def write_signals(
 
 
 def matlab_name(column: str) -> str:
-    """A MATLAB identifier for a column name: ``"cg_acc_x [m/s^2]"`` -> ``"cg_acc_x"``."""
+    """A MATLAB identifier for a column name: ``"cg_acc_x [m/s^2]"`` -> ``"cg_acc_x"``.
+
+    Examples
+    --------
+    The unit is dropped, other characters become ``_`` and a name must start with a letter:
+
+    >>> matlab_name("cg_acc_x [m/s^2]"), matlab_name("1st-mode [Hz]")
+    ('cg_acc_x', 's_1st_mode')
+    """
     base = column.split(" [", 1)[0]
     name = re.sub(r"[^A-Za-z0-9_]", "_", base)
     return name if name[:1].isalpha() else f"s_{name}"
