@@ -112,6 +112,17 @@ def regular_file(
         A folder, FIFO, device or socket (or a symlink to one), a symlink loop, a path the
         system cannot resolve, or a file larger than `limit`; the message says which and
         what is allowed.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> folder = tempfile.mkdtemp()
+    >>> regular_file(folder, "record")
+    Traceback (most recent call last):
+    ...
+    ridecomfort_mj.io.inputs.InputFileError: record ...: is a folder, not a regular file; ...
+    >>> import os
+    >>> os.rmdir(folder)
     """
     name = os.fspath(path)
     limit = MAX_RECORD_BYTES if limit is None else limit
@@ -189,6 +200,23 @@ def read_text(
     InputFileError
         As :func:`read_bytes`; or the bytes are not UTF-8 (the byte offset is named), or a
         BOM where `bom` is False.
+
+    Examples
+    --------
+    A byte-order mark is dropped, or refused by name for a TOML file:
+
+    >>> import shutil, tempfile
+    >>> from pathlib import Path
+    >>> folder = Path(tempfile.mkdtemp())
+    >>> import codecs
+    >>> _ = (folder / "p.toml").write_bytes(codecs.BOM_UTF8 + b"kind = 'seat'")
+    >>> read_text(folder / "p.toml")
+    "kind = 'seat'"
+    >>> read_text(folder / "p.toml", "parameter file", bom=False)
+    Traceback (most recent call last):
+    ...
+    ridecomfort_mj.io.inputs.InputFileError: parameter file ...: starts with a UTF-8 byte-order ...
+    >>> shutil.rmtree(folder)
     """
     data = read_bytes(path, what, limit)
     if data.startswith(b"\xef\xbb\xbf"):
