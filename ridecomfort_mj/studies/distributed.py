@@ -41,7 +41,23 @@ LOOPBACK_NAMES = frozenset(("localhost", "ip6-localhost", "ip6-loopback"))
 
 
 def scheduler_host(address: str) -> str:
-    """The host part of ``tcp://HOST:PORT`` / ``tls://[::1]:PORT``."""
+    """The host part of ``tcp://HOST:PORT`` / ``tls://[::1]:PORT``.
+
+    Parameters
+    ----------
+    address : str
+        A Dask scheduler address (the scheme is optional; IPv6 hosts in brackets).
+
+    Returns
+    -------
+    str
+        The host, without port and brackets.
+
+    Examples
+    --------
+    >>> scheduler_host("tcp://10.0.0.5:8786"), scheduler_host("tls://[::1]:8786")
+    ('10.0.0.5', '::1')
+    """
     rest = address.split("://", 1)[-1]
     if rest.startswith("["):
         return rest[1 : rest.index("]")] if "]" in rest else rest[1:]
@@ -49,7 +65,23 @@ def scheduler_host(address: str) -> str:
 
 
 def is_loopback(host: str) -> bool:
-    """True for 127.0.0.0/8, ::1 and the loopback names."""
+    """True for 127.0.0.0/8, ::1 and the loopback names.
+
+    Parameters
+    ----------
+    host : str
+        A host name or IP address.
+
+    Returns
+    -------
+    bool
+        True when traffic to `host` never leaves the machine (no TLS needed).
+
+    Examples
+    --------
+    >>> [is_loopback(h) for h in ("127.3.2.1", "::1", "LOCALHOST", "10.0.0.5", "example.org")]
+    [True, True, True, False, False]
+    """
     if host.lower() in LOOPBACK_NAMES:
         return True
     try:
@@ -80,6 +112,17 @@ def tls_config(
     -------
     dict
         Empty when nothing is given.
+
+    Examples
+    --------
+    Nothing asked, no TLS; one PEM file alone is refused before any run:
+
+    >>> tls_config()
+    {}
+    >>> tls_config(tls_ca="ca.pem")
+    Traceback (most recent call last):
+    ...
+    ridecomfort_mj.errors.StudyInputError: TLS needs --tls-ca, --tls-cert and --tls-key together...$
 
     Raises
     ------
