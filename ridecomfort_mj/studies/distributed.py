@@ -122,7 +122,7 @@ def tls_config(
     >>> tls_config(tls_ca="ca.pem")
     Traceback (most recent call last):
     ...
-    ridecomfort_mj.errors.StudyInputError: TLS needs --tls-ca, --tls-cert and --tls-key together...$
+    ridecomfort_mj.errors.StudyInputError: TLS needs --tls-ca, --tls-cert and --tls-key together...
 
     Raises
     ------
