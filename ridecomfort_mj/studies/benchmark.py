@@ -489,7 +489,27 @@ def scene_stepper_twins(
 
 
 def closed_loop_native_vs_python(rows: list[dict]) -> dict:
-    """Python-loop run time over native-loop run time, per preset with both rows [-]."""
+    """Python-loop run time over native-loop run time, per preset with both rows [-].
+
+    Parameters
+    ----------
+    rows : list of dict
+        Benchmark rows; those with a ``loop_path`` (``"python"`` or ``"native"``) count,
+        by ``preset``, with their ``run_wall_s`` [s].
+
+    Returns
+    -------
+    dict of str to float
+        Per preset with both rows, the speed-up of the native loop [-].
+
+    Examples
+    --------
+    >>> rows = [{"preset": "p", "loop_path": "python", "run_wall_s": 6.0},
+    ...         {"preset": "p", "loop_path": "native", "run_wall_s": 2.0},
+    ...         {"preset": "q", "loop_path": "native", "run_wall_s": 1.0}]
+    >>> closed_loop_native_vs_python(rows)
+    {'p': 3.0}
+    """
     t: dict = {}
     for r in rows:
         if r.get("loop_path"):
@@ -532,7 +552,27 @@ def machine() -> dict:
 
 
 def native_vs_python(rows: list[dict]) -> dict:
-    """Python-tyre run time over native-tyre run time, per model with both rows [-]."""
+    """Python-tyre run time over native-tyre run time, per model with both rows [-].
+
+    Parameters
+    ----------
+    rows : list of dict
+        Benchmark rows; those with a ``tyre_path`` of the ``"car alone"`` and ``"scene"``
+        models at the default step (no ``" ms"`` in the name) count, with their
+        ``run_wall_s`` [s].
+
+    Returns
+    -------
+    dict of str to float
+        Per model kind with both rows, the speed-up of the native tyres [-].
+
+    Examples
+    --------
+    >>> rows = [{"model": "car alone (python tyres)", "tyre_path": "python", "run_wall_s": 4.0},
+    ...         {"model": "car alone (native tyres)", "tyre_path": "native", "run_wall_s": 0.5}]
+    >>> native_vs_python(rows)
+    {'car alone': 8.0}
+    """
     out = {}
     for kind in ("car alone", "scene"):
         t = {
@@ -556,6 +596,20 @@ def benchmark(
     Returns ``{"schema", "machine_before", "rows", "native_over_python_speedup",
     "closed_loop_native_over_python_speedup", "machine_after"}``; see docs/speed.md for
     every key.
+
+    Parameters
+    ----------
+    duration : float
+        Simulated time of each timed run [s].
+    repeat : int
+        Interleaved rounds per twin (:func:`measure_twins`).
+    progress : callable, optional
+        ``progress(done, total, what)`` while the twins are built.
+
+    Returns
+    -------
+    dict
+        The rows (real-time factors [-], wall times [s]) and the machine before and after.
     """
     before = machine()
     builders = (
