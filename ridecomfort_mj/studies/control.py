@@ -515,7 +515,35 @@ def crossover(
     to; :func:`first_diverged` then gives the bracket).
 
     ``decreasing_is_worse``: for bandwidth the reduction falls as x falls (scan from the
-    fast end down); for delay it falls as x grows (scan up)."""
+    fast end down); for delay it falls as x grows (scan up).
+
+    Parameters
+    ----------
+    x : sequence of float
+        The sweep's values (delays [s] or bandwidths [Hz]), in any order.
+    reduction : sequence of float or None
+        The ARC reduction at each [%] (positive = active better); None where the loop
+        diverged.
+    decreasing_is_worse : bool
+        True for bandwidths, False for delays.
+
+    Returns
+    -------
+    float or None
+        The crossing, in the unit of `x`.
+
+    Examples
+    --------
+    A delay sweep whose reduction falls from 10 % to -10 % between 0.1 and 0.2 s crosses
+    at 0.15 s; a bandwidth sweep from 15 % at 5 Hz to -5 % at 2 Hz, at 2.75 Hz:
+
+    >>> round(crossover([0.0, 0.1, 0.2], [30.0, 10.0, -10.0], decreasing_is_worse=False), 12)
+    0.15
+    >>> crossover([1.0, 2.0, 5.0, 10.0], [-20.0, -5.0, 15.0, 25.0], decreasing_is_worse=True)
+    2.75
+    >>> crossover([0.0, 0.1, 0.2], [30.0, 10.0, None], decreasing_is_worse=False) is None
+    True
+    """
     x = np.asarray(x, float)
     order = np.argsort(x)[::-1] if decreasing_is_worse else np.argsort(x)
     xs = x[order]
@@ -531,7 +559,23 @@ def crossover(
 def first_diverged(
     x: Sequence[float], reduction: Sequence[float | None], *, decreasing_is_worse: bool
 ) -> float | None:
-    """The first sweep value (in the worsening direction) whose closed loop diverged."""
+    """The first sweep value (in the worsening direction) whose closed loop diverged.
+
+    Parameters
+    ----------
+    x, reduction, decreasing_is_worse
+        As :func:`crossover`.
+
+    Returns
+    -------
+    float or None
+        The value, in the unit of `x`; None if no point diverged.
+
+    Examples
+    --------
+    >>> first_diverged([0.3, 0.1, 0.2], [None, 10.0, None], decreasing_is_worse=False)
+    0.2
+    """
     order = np.argsort(np.asarray(x, float))
     if decreasing_is_worse:
         order = order[::-1]
@@ -1068,7 +1112,31 @@ def no_worse(row: dict, keys: Sequence[str] = COMFORT_GUARD) -> bool:
 
 def recommend(rows: list[dict]) -> dict | None:
     """The recommended comfort design: the largest ARC reduction among the rows that lower
-    ARC, raise none of :data:`COMFORT_GUARD` and survive the bump; None if no row does."""
+    ARC, raise none of :data:`COMFORT_GUARD` and survive the bump; None if no row does.
+
+    Parameters
+    ----------
+    rows : list of dict
+        Sweep rows with ``arc_reduction_pct`` [%], ``bump_survives``, ``diverged`` and
+        ``<key>_passive`` / ``<key>_active`` for each key of :data:`COMFORT_GUARD`.
+
+    Returns
+    -------
+    dict or None
+        The recommended row.
+
+    Examples
+    --------
+    The larger reduction raises a reading, so the smaller one is recommended:
+
+    >>> base = {f"{k}_passive": 1.0 for k in COMFORT_GUARD}
+    >>> better = {**base, **{f"{k}_active": 0.9 for k in COMFORT_GUARD}}
+    >>> rows = [{**better, "rho": 0.1, "arc_reduction_pct": 20.0, "bump_survives": True},
+    ...         {**better, "rho": 0.0, "arc_reduction_pct": 30.0, "bump_survives": True,
+    ...          "iso_a_w_z_active": 1.1}]
+    >>> recommend(rows)["rho"]
+    0.1
+    """
     ok = [
         r
         for r in rows
