@@ -868,6 +868,12 @@ def actuator(
     Returns
     -------
     ActuatorResult
+        What ``actuator_summary.json`` holds (not written).
+
+    Raises
+    ------
+    ParameterError
+        A bad ride, a negative delay, or a bad observer or passenger.
     """
     progress = check(progress)
     rd = _ride(road, duration, speed, seed, vehicle_params, progress)
@@ -1021,6 +1027,12 @@ def backrest(
     Returns
     -------
     BackrestResult
+        What ``backrest.json`` holds (not written).
+
+    Raises
+    ------
+    ParameterError
+        A bad ride, angle, observer or passenger.
     """
     progress = check(progress)
     rd = _ride(road, duration, speed, seed, vehicle_params, progress)
@@ -1063,6 +1075,12 @@ def limits(
     Returns
     -------
     LimitsResult
+        What ``limits.json`` holds (not written).
+
+    Raises
+    ------
+    ParameterError
+        A bad ride, force limit, observer or passenger.
     """
     progress = check(progress)
     rd = _ride(road, duration, speed, seed, vehicle_params, progress)
