@@ -81,6 +81,34 @@ def write(
     -------
     list of str
         The names of the files written, the JSON first.
+
+    Raises
+    ------
+    ParameterError
+        A result without ``json_name``; or from
+        :func:`ridecomfort_mj.io.result_folder` (a folder that is not ours, or locked).
+
+    Examples
+    --------
+    A toy result: its JSON (under its key), then its summary, into a manifest-listed folder:
+
+    >>> import dataclasses, shutil, tempfile
+    >>> from pathlib import Path
+    >>> from ridecomfort_mj.results import Result, value
+    >>> @dataclasses.dataclass(frozen=True, eq=False)
+    ... class Toy(Result):
+    ...     json_name = "toy.json"  # a class attribute (not annotated: not a field)
+    ...     speed: float = value(unit="m/s", key="speed_m_s")
+    ...     def summary(self):
+    ...         return f"{self.speed:g} m/s"
+    >>> out = Path(tempfile.mkdtemp()) / "toy"
+    >>> write(Toy(speed=25.0), out, command=["toy"])
+    25 m/s
+    ['toy.json']
+    >>> import json
+    >>> json.loads((out / "toy.json").read_text()), (out / "manifest.json").is_file()
+    ({'speed_m_s': 25.0}, True)
+    >>> shutil.rmtree(out.parent)
     """
     if staged:
         with result_folder(out, command=command, force=force, legacy=legacy) as stage:
