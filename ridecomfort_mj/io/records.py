@@ -143,7 +143,13 @@ _EXTENSIONS = {
 
 
 def unit_kind(channel: str) -> str:
-    """``"time"``, ``"angular"`` (rad/s²) or ``"linear"`` (m/s²) for a logical channel."""
+    """``"time"``, ``"angular"`` (rad/s²) or ``"linear"`` (m/s²) for a logical channel.
+
+    Examples
+    --------
+    >>> unit_kind("t"), unit_kind("back_rx"), unit_kind("feet_az")
+    ('time', 'angular', 'linear')
+    """
     if channel == TIME:
         return "time"
     return "angular" if channel.rsplit("_", 1)[-1].startswith("r") else "linear"
@@ -443,7 +449,16 @@ def csv_separator(header: str) -> str:
 
 def csv_header_names(header: str) -> list[str]:
     """Column names of a CSV header line: split at its separator, blanks and quotes
-    (``"t"``, ``'t'``) stripped."""
+    (``"t"``, ``'t'``) stripped.
+
+    Examples
+    --------
+    A semicolon header (a decimal-comma locale's export):
+
+    >>> header = '"t"; az ;' + "'ax'"
+    >>> csv_header_names(header)
+    ['t', 'az', 'ax']
+    """
     return [h.strip().strip('"').strip("'").strip() for h in header.split(csv_separator(header))]
 
 

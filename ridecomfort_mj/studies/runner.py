@@ -533,6 +533,27 @@ def _execute(fn: Callable, study: str, params: Mapping, index: int, seed: int) -
 
 
 def check_finite_tree(obj, path="result"):
+    """DivergenceError naming the first NaN or infinite float in a JSON-like tree.
+
+    Parameters
+    ----------
+    obj : Any
+        A run's result (dicts, lists and scalars).
+    path : str
+        The name of `obj` in the message.
+
+    Raises
+    ------
+    DivergenceError
+        At the first non-finite float, named by its path.
+
+    Examples
+    --------
+    >>> check_finite_tree({"arc": 0.05, "terms": [0.01, float("nan")]})
+    Traceback (most recent call last):
+    ...
+    ridecomfort_mj.errors.DivergenceError: non-finite value nan in result['terms'][1]
+    """
     if isinstance(obj, float) and not math.isfinite(obj):
         raise DivergenceError(f"non-finite value {obj!r} in {path}")
     if isinstance(obj, dict):

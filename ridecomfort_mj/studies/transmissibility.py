@@ -47,7 +47,24 @@ INPUTS = {"heave": "drive_W_s", "cruise": "drive_U_s", "pitch": "drive_omega_p"}
 
 
 def default_frequencies(n: int = 80) -> np.ndarray:
-    """0.5-20 Hz, logarithmic [Hz]."""
+    """0.5-20 Hz, logarithmic [Hz].
+
+    Parameters
+    ----------
+    n : int
+        Number of frequencies.
+
+    Returns
+    -------
+    (n,) array
+        Frequencies [Hz], a constant ratio apart.
+
+    Examples
+    --------
+    >>> f = default_frequencies(3)
+    >>> f.round(6).tolist()
+    [0.5, 3.162278, 20.0]
+    """
     return np.geomspace(0.5, 20.0, n)
 
 
@@ -448,7 +465,23 @@ def chain_vs_curvilinear(pm: psg.PassengerModel, run: psg.DrivenRun) -> dict:
 
 @dataclass(frozen=True)
 class RoughRide:
-    """Band-limited random seat-track excitation for model checks."""
+    """Band-limited random seat-track excitation for model checks.
+
+    Attributes
+    ----------
+    duration : float
+        Length of the excitation [s].
+    acc_rms_heave : float
+        R.m.s. of the seat-track heave acceleration [m/s^2].
+    acc_rms_cruise : float
+        R.m.s. of the fore-aft (cruise) acceleration [m/s^2].
+    pitch_acc_rms : float
+        R.m.s. of the pitch acceleration [rad/s^2].
+    band : tuple of (float, float)
+        The excitation's frequency band [Hz].
+    seed : int
+        Seed of the random signals.
+    """
 
     duration: float = 5.0
     acc_rms_heave: float = 1.0  # m/s^2
