@@ -93,7 +93,27 @@ class DemoConfig:
 
 @dataclass
 class DemoRuns:
-    """Runs, scene, road and summary dict of one demo (what :func:`run` returns)."""
+    """Runs, scene, road and summary dict of one demo (what :func:`run` returns).
+
+    Attributes
+    ----------
+    config : DemoConfig
+        The scenario.
+    scene : Scene
+        The car + passenger model.
+    road : RoadProfile
+        The road driven.
+    road_spec : dict
+        The arguments that rebuild the road.
+    passive, active : SceneRun
+        The runs with the passive and the active seat.
+    loop : SceneLoop
+        The active seat's controller (design, observer).
+    summary : dict
+        :func:`summarize` of the runs.
+    timings : dict
+        Wall time of each stage [s].
+    """
 
     config: DemoConfig
     scene: scene.Scene
@@ -286,7 +306,25 @@ READING_LABELS = {
 
 
 def tradeoff_line(s: dict) -> str:
-    """One sentence: the ARC change next to every standard's change (positive = worse)."""
+    """One sentence: the ARC change next to every standard's change (positive = worse).
+
+    Parameters
+    ----------
+    s : dict
+        A summary with ``arc_reduction_pct`` [%] and ``comfort_change_pct`` [%].
+
+    Returns
+    -------
+    str
+        The sentence; the ARC change is minus the reduction.
+
+    Examples
+    --------
+    >>> print(tradeoff_line({"arc_reduction_pct": 40.0,
+    ...                      "comfort_change_pct": {"iso_a_w_z": 5.0, "bs6841_vdv": -2.0}}))
+    Trade-off: the active seat changes ARC by -40.0 % and ISO 2631-1 a_w,z by +5.0 %,
+    BS 6841 VDV by -2.0 %; it makes 1 of 2 readings worse (ISO 2631-1 a_w,z).
+    """
     ch = {READING_LABELS.get(k, k): v for k, v in s["comfort_change_pct"].items()}
     worse = [k for k, v in ch.items() if v > 0]
     return (
@@ -432,6 +470,20 @@ COST_CAR_FRAME_S = 0.109  # car video (2W x 9W/8 + road strip), per frame
 def progress_parts(duration: float, fps: float, *, videos: bool) -> list[tuple[str, float]]:
     """The demo's parts in order and their expected costs [s] (a progress bar's weights).
 
+    Parameters
+    ----------
+    duration : float
+        Simulated time of each ride [s].
+    fps : float
+        Video frame rate [1/s].
+    videos : bool
+        Whether the two videos are rendered.
+
+    Returns
+    -------
+    list of (str, float)
+        Part name and expected wall time [s] (assumed, from typical runs).
+
     Examples
     --------
     >>> [name for name, _ in progress_parts(10.0, 30.0, videos=False)][-1]
@@ -455,7 +507,15 @@ def progress_parts(duration: float, fps: float, *, videos: bool) -> list[tuple[s
 @dataclass(frozen=True)
 class VideoOptions:
     """The demo's videos: passenger panel `size` (W, H) [px] and frame rate `fps` [1/s]
-    (checked by :func:`ridecomfort_mj.render.render_runs`); the car video is 2W x 9W/8."""
+    (checked by :func:`ridecomfort_mj.render.render_runs`); the car video is 2W x 9W/8.
+
+    Attributes
+    ----------
+    size : tuple of (int, int)
+        Passenger panel width and height [px].
+    fps : float
+        Frame rate [1/s].
+    """
 
     size: tuple[int, int] = (480, 640)
     fps: float = 30.0

@@ -732,7 +732,35 @@ def effort_csv(rows: list[dict]) -> str:
 
 def read_effort_csv(text: str) -> list[dict]:
     """Parse :func:`effort_csv` back into flat dicts keyed by :data:`CSV_COLUMNS`' row
-    keys (numbers as float, booleans as bool, empty as None)."""
+    keys (numbers as float, booleans as bool, empty as None).
+
+    Parameters
+    ----------
+    text : str
+        The CSV text of :func:`effort_csv`.
+
+    Returns
+    -------
+    list of dict
+        One per line, keyed by the dotted row keys (units as in the headers).
+
+    Raises
+    ------
+    ParameterError
+        A column that is not one of :data:`CSV_COLUMNS`.
+
+    Examples
+    --------
+    Floats are written with repr precision, so the values come back exactly:
+
+    >>> row = {"preset": "p", "R_per_N2": 1e-5, "arc_reduction_pct": 100 / 3,
+    ...        "peak_force_n": {"lumbar": 27.5}, "meets_budget": True}
+    >>> back = read_effort_csv(effort_csv([row]))[0]
+    >>> back["arc_reduction_pct"] == 100 / 3, back["peak_force_n.lumbar"], back["meets_budget"]
+    (True, 27.5, True)
+    >>> back["diverged"] is None
+    True
+    """
     rd = csv.reader(_io.StringIO(text))
     header = next(rd)
     keys = {h: k for k, h in CSV_COLUMNS}
