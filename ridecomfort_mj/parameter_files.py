@@ -377,7 +377,28 @@ PARAMETERS_DIR = "parameters"
 def parameter_record(sources: Mapping[str, Any], used: Mapping[str, Any]) -> dict:
     """The ``parameter_files`` record of a result JSON: per kind (vehicle, seat, passenger)
     the file it came from (``sources``, None: none), its copy in the result folder and, for
-    the kinds in `used`, every field's value, unit and source (:func:`as_record`)."""
+    the kinds in `used`, every field's value, unit and source (:func:`as_record`).
+
+    Parameters
+    ----------
+    sources : mapping of str to path or None
+        The parameter file of each kind given (``vehicle``, ``seat``, ``passenger``).
+    used : mapping of str to dataclass instance
+        The parameters each kind ran with.
+
+    Returns
+    -------
+    dict
+        Per kind: ``file`` and ``copy`` (``parameters/<kind>.toml``; None without a file)
+        and, for the kinds used, ``values`` (:func:`as_record`).
+
+    Examples
+    --------
+    >>> from ridecomfort_mj.vehicle.parameters import VehicleParameters
+    >>> rec = parameter_record({"vehicle": "my_car.toml"}, {"vehicle": VehicleParameters()})
+    >>> rec["vehicle"]["copy"], rec["seat"], rec["vehicle"]["values"]["total_mass"]["unit"]
+    ('parameters/vehicle.toml', {'file': None, 'copy': None}, 'kg')
+    """
     record = {}
     for kind in ("vehicle", "seat", "passenger"):
         path = sources.get(kind)

@@ -591,7 +591,30 @@ def _ranges(points: list[int]) -> str:
 
 def failure_lines(result: SweepResult, width: int = ERROR_LINE_WIDTH) -> list[str]:
     """One line per distinct error of the failed points: which points, and the error on
-    one line, cut to `width` characters (the table's ``error`` column holds it whole)."""
+    one line, cut to `width` characters (the table's ``error`` column holds it whole).
+
+    Parameters
+    ----------
+    result : SweepResult
+        The sweep (its ``rows``: ``point``, ``status``, ``error``).
+    width : int
+        Longest error text shown [characters].
+
+    Returns
+    -------
+    list of str
+        One line per distinct error, its points as ranges.
+
+    Examples
+    --------
+    >>> import types
+    >>> rows = [{"point": i, "status": "failed", "error": "diverged"} for i in (0, 1, 2, 5)]
+    >>> rows += [{"point": 3, "status": "failed", "error": "bad   road  class"},
+    ...          {"point": 4, "status": "ok"}]
+    >>> lines = failure_lines(types.SimpleNamespace(rows=rows))
+    >>> lines == ["points 0-2, 5 failed: diverged", "point 3 failed: bad road class"]
+    True
+    """
     groups: dict[str, list[int]] = {}
     for r in result.rows:
         if r["status"] != "ok":
