@@ -278,7 +278,28 @@ def passenger_parameters(spec: str | dict = DEFAULT_PRESET):
 
 
 def vehicle_parameters(spec: dict | None = None):
-    """The VehicleParameters of a study's ``vehicle`` field (None: Table 13)."""
+    """The VehicleParameters of a study's ``vehicle`` field (None: Table 13).
+
+    Parameters
+    ----------
+    spec : dict or None
+        VehicleParameters fields in SI (fields left out keep Table 13's values).
+
+    Returns
+    -------
+    VehicleParameters
+
+    Raises
+    ------
+    ParameterError
+        An unknown field (the message lists the known ones) or a value out of range.
+
+    Examples
+    --------
+    >>> v = vehicle_parameters({"total_mass": 1500.0})
+    >>> v.total_mass, v.wheelbase == vehicle_parameters().wheelbase
+    (1500.0, True)
+    """
     return (
         vehicle.VehicleParameters()
         if spec is None
@@ -312,7 +333,28 @@ def check_car(car) -> None:
 
 def car_run(road, *, speed: float, duration: float, vehicle_spec: dict | None = None):
     """Car alone over `road` (`vehicle_spec`: see :func:`vehicle_parameters`);
-    DivergenceError on MuJoCo warnings or non-finite signals."""
+    DivergenceError on MuJoCo warnings or non-finite signals.
+
+    Parameters
+    ----------
+    road : RoadProfile
+        The road.
+    speed : float
+        Car speed [m/s].
+    duration : float
+        Simulated time [s].
+    vehicle_spec : dict or None
+        VehicleParameters fields (None: Table 13).
+
+    Returns
+    -------
+    CarRun
+
+    Raises
+    ------
+    DivergenceError
+        MuJoCo warnings or non-finite signals in the car run.
+    """
     # vehicle.run checks MuJoCo's warnings after every chunk (DivergenceError); without a
     # per-step hook it steps in C (mujoco.rollout with the native tyre callback)
     car = vehicle.run(road, speed=speed, duration=duration, params=vehicle_parameters(vehicle_spec))
@@ -355,7 +397,31 @@ def passenger_run(
     timestep: float | None = None,
 ):
     """One-way passenger run from a car run, stepped by `stepper` ("rk4" or "etd" at
-    `timestep` [s], see :func:`stepper_options`); DivergenceError on non-finite or runaway."""
+    `timestep` [s], see :func:`stepper_options`); DivergenceError on non-finite or runaway.
+
+    Parameters
+    ----------
+    car : CarRun
+        The car run whose seat-track motion drives the passenger.
+    seat : {"fl", "fr", "rl", "rr"}
+        The seat track.
+    preset : str or dict
+        A passenger preset name or PassengerParameters fields.
+    stepper : {"rk4", "etd"}
+        The passenger's stepper.
+    timestep : float or None
+        The ETD step [s] (None: :data:`ETD_TIMESTEP`).
+
+    Returns
+    -------
+    tuple of (PassengerModel, DrivenRun)
+        The passenger at equilibrium and its run.
+
+    Raises
+    ------
+    DivergenceError
+        A non-finite disc deflection, or one beyond :data:`DEFLECTION_LIMITS`.
+    """
     pm = passenger_model(preset)
     dr = scene.run_one_way(pm, car, seat, **stepper_options(stepper, timestep))
     defl = {
@@ -840,7 +906,31 @@ class WeightsResult(Result):
 
 
 def weights_table(result) -> str:
-    """The weights as a text table: term, mean, std, CV and minimum-energy runs."""
+    """The weights as a text table: term, mean, std, CV and minimum-energy runs.
+
+    Parameters
+    ----------
+    result : WeightsResult
+        Or any object with ``terms``, ``mean``, ``std``, ``cv_pct`` and
+        ``min_energy_term_counts``.
+
+    Returns
+    -------
+    str
+        The table; ``-`` where a statistic is None.
+
+    Examples
+    --------
+    >>> import types
+    >>> r = types.SimpleNamespace(terms=["L5S1_axial", "Neck_shear"], mean=[1.0, 2.5],
+    ...                           std=[0.0, None], cv_pct=[0.0, None],
+    ...                           min_energy_term_counts={"L5S1_axial": 2, "Neck_shear": 0})
+    >>> print(weights_table(r))
+    term               mean        std    CV % min-E runs
+    -----------------------------------------------------
+    L5S1_axial        1.000      0.000     0.0          2
+    Neck_shear        2.500          -       -          0
+    """
     head = f"{'term':12s} {'mean':>10s} {'std':>10s} {'CV %':>7s} {'min-E runs':>10s}"
     lines = [head, "-" * len(head)]
 
