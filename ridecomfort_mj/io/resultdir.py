@@ -81,7 +81,19 @@ def _listing(folder: Path) -> dict[str, dict]:
 
 def is_ours(folder: str | Path, legacy: Sequence[str] = ()) -> bool:
     """True if `folder` holds a manifest written by :func:`result_folder`, or every file
-    named in `legacy` (the output of the same command before manifests existed)."""
+    named in `legacy` (the output of the same command before manifests existed).
+
+    Parameters
+    ----------
+    folder : path-like
+        The folder.
+    legacy : sequence of str
+        File names that mark the command's output from before manifests.
+
+    Returns
+    -------
+    bool
+    """
     if legacy and all((Path(folder) / name).is_file() for name in legacy):
         return True
     try:
@@ -162,6 +174,13 @@ def check_writable(out: str | Path) -> Path:
         `out` is empty, is a file (or a device such as /dev/null), or its nearest existing
         parent is not a folder or cannot be written (permission, a read-only file system,
         /proc).
+
+    Examples
+    --------
+    >>> check_writable("/dev/null")
+    Traceback (most recent call last):
+    ...
+    ridecomfort_mj.errors.ParameterError: --out /dev/null: exists and is not a folder ...
     """
     if str(out).strip() == "":
         raise ParameterError("--out must name a folder, got an empty string")
@@ -250,6 +269,15 @@ def check_out_dir(out: str | Path, *, force: bool = False, legacy: Sequence[str]
         As :func:`check_writable`; or it is a non-empty folder that is not a
         ridecomfort_mj result (unless `force`), or it is the root, the home folder or the
         current folder or one of its parents (the swap would replace it).
+
+    Examples
+    --------
+    The current folder is refused even with `force`, since the swap would replace it:
+
+    >>> check_out_dir(".", force=True)
+    Traceback (most recent call last):
+    ...
+    ridecomfort_mj.errors.ParameterError: --out .: refusing to replace ...; choose a subfolder
     """
     path = check_writable(out)
     danger = {Path(path.anchor), Path.home().resolve()}
