@@ -300,7 +300,29 @@ def closed_loop_convergence(
 
 
 def convergence_table(rows: list[Convergence]) -> str:
-    """Markdown table of the checks (the one in docs/speed.md)."""
+    """Markdown table of the checks (the one in docs/speed.md).
+
+    Parameters
+    ----------
+    rows : list of Convergence
+        The checks.
+
+    Returns
+    -------
+    str
+        One line per check: model, h and h/4 [ms], the largest change [%], its figure
+        (or the divergence) and whether it is below :data:`TOLERANCE` (0.3 %).
+
+    Examples
+    --------
+    >>> rows = [Convergence("car alone (RK4)", 1e-3, 2.5e-4, {"acc_z": 1e-3}),
+    ...         Convergence("scene (RK4)", 2e-3, 5e-4, {}, diverged="non-finite qacc")]
+    >>> print(convergence_table(rows))
+    | model | h [ms] | reference [ms] | largest change | figure | < 0.3 % |
+    |---|---|---|---|---|---|
+    | car alone (RK4) | 1 | 0.25 | 0.100 % | acc_z | yes |
+    | scene (RK4) | 2 | 0.5 | diverged | non-finite qacc | no |
+    """
     lines = [
         "| model | h [ms] | reference [ms] | largest change | figure | < 0.3 % |",
         "|---|---|---|---|---|---|",
