@@ -351,7 +351,31 @@ def read_records(cfg: EvaluateConfig) -> dict[str, tuple[records.Record, list]]:
 def evaluate_one(
     cfg: EvaluateConfig, path: str, rec: records.Record, warnings=None, *, progress=None
 ) -> EvaluationResult:
-    """The :class:`EvaluationResult` of record `rec` (read from `path`) under `cfg`."""
+    """The :class:`EvaluationResult` of record `rec` (read from `path`) under `cfg`.
+
+    Parameters
+    ----------
+    cfg : EvaluateConfig
+        The options.
+    path : str
+        The file `rec` was read from (named in the warnings).
+    rec : Record
+        The record, in SI (:func:`read_records`).
+    warnings : list, optional
+        Its plausibility warnings, if already checked (default: checked here).
+    progress : callable, optional
+        The drive's progress, with ``cfg.drive``.
+
+    Returns
+    -------
+    EvaluationResult
+        The ratings at every location, and the drive's ARC [s] with ``cfg.drive``.
+
+    Raises
+    ------
+    ParameterError
+        With ``cfg.strict``, a plausibility warning of the record or of the drive.
+    """
     warnings = list(_record_warnings(rec) if warnings is None else warnings)
     lines = [f"{os.path.basename(path)}: {ln}" for ln in plausibility.lines(warnings)]
     ev, arrays = record_evaluation.evaluate_record(
