@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import math
 import os
+import sys
 from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
@@ -179,12 +180,14 @@ class ProgressBar:
     (2.5, 4.0)
     >>> bar.finish()
 
-    Counts: a failed run's message is written above the bar (by ``tqdm.write``, on
-    stdout, not on the bar's `file`), and the bar closes itself at the end:
+    Counts: a failed run's message is written above the bar, on the bar's stream (stderr
+    by default: it does not mix with the summary on stdout), and the bar closes itself at
+    the end:
 
     >>> runs = ProgressBar("weights", file=io.StringIO(), disable=False)
     >>> runs(1, 2, "run 0 failed: diverged")
-    run 0 failed: diverged
+    >>> "run 0 failed: diverged" in runs.file.getvalue()
+    True
     >>> runs(2, 2, "run 1")
     >>> runs.bar is None
     True
@@ -249,7 +252,7 @@ class ProgressBar:
         self.bar.n = done
         self.bar.set_postfix_str(what[:48], refresh=False)
         if " failed: " in what:
-            self.bar.write(what)
+            self.bar.write(what, file=self.file if self.file is not None else sys.stderr)
         self.bar.refresh()
         if done >= total and self.close_at_end:
             self.close()

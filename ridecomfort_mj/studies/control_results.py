@@ -893,7 +893,7 @@ def actuator(
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
-class SweepResult(Result):
+class StudySweepResult(Result):
     """A sweep's rows and failed runs with their provenance (``study backrest``,
     ``study limits``).
 
@@ -939,7 +939,7 @@ class SweepResult(Result):
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
-class BackrestResult(SweepResult):
+class BackrestResult(StudySweepResult):
     """``study backrest`` (Section 5.9): passive and active ARC [s] and the reduction [%]
     per backrest angle [deg], each with its own equilibrium and design."""
 
@@ -967,7 +967,7 @@ class BackrestResult(SweepResult):
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
-class LimitsResult(SweepResult):
+class LimitsResult(StudySweepResult):
     """``study limits`` (Section 5.10): the ARC reduction [%] per force limit [N] with and
     without push-only bladders."""
 

@@ -56,12 +56,16 @@ from typing import Any, ClassVar
 
 import numpy as np
 
+from ridecomfort_mj import road as road_mod
+from ridecomfort_mj import vehicle
 from ridecomfort_mj.io import atomic_write_bytes
+from ridecomfort_mj.metrics import arc, bs6841, iso2631, measured, vdi2057
 from ridecomfort_mj.metrics.vdi2057 import DEFAULT_K_FORM, EDITION, K_FORMS
 from ridecomfort_mj.passenger.parameters import DEFAULT_PRESET
 from ridecomfort_mj.results import Result, value
 from ridecomfort_mj.studies import runner
 from ridecomfort_mj.studies.weights import (
+    WeightsParameters,
     car_run,
     passenger_run,
     scaled_iso8608,
@@ -128,7 +132,6 @@ class StandardsParameters:
 
     def validate(self) -> StandardsParameters:
         """Check every field (raises StudyInputError saying what is allowed); returns self."""
-        from ridecomfort_mj.studies.weights import WeightsParameters
 
         WeightsParameters(
             speed=self.speed,
@@ -182,7 +185,6 @@ def readings(t: np.ndarray, acc: np.ndarray, vdi_form: str = DEFAULT_K_FORM) -> 
         Reading of spec Eq. 79 used as the dissertation variant's VDI value; the other
         reading is recorded too, as ``"dissertation_vdi_other_forms"``.
     """
-    from ridecomfort_mj.metrics import bs6841, iso2631, measured
 
     acc = np.asarray(acc, float)
     ch = {"ax": acc[:, 0], "ay": acc[:, 1], "az": acc[:, 2]}
@@ -233,7 +235,6 @@ def interpret(standard: str, value: float) -> str:
     >>> interpret("ISO2631", 0.5)
     'a little uncomfortable / fairly uncomfortable'
     """
-    from ridecomfort_mj.metrics import iso2631, vdi2057
 
     if standard == "VDI2057":
         return vdi2057.interpret_k(value)
@@ -244,7 +245,6 @@ class _Road:
     """Evaluations of one road at several roughness scales (shared by the standards)."""
 
     def __init__(self, p: StandardsParameters, seed: int):
-        from ridecomfort_mj import vehicle
 
         self.p, self.seed = p, seed
         self.length = vehicle.required_road_length(
@@ -382,7 +382,6 @@ def find_threshold(
 
 def standards_run(params: dict, index: int, seed: int) -> dict:
     """One road (runner entry point): each standard brought to its threshold."""
-    from ridecomfort_mj.metrics import arc
 
     p = StandardsParameters(**params)
     road = _Road(p, seed)
@@ -419,8 +418,6 @@ def standards_run(params: dict, index: int, seed: int) -> dict:
 def summarize(result: runner.StudyResult, p: StandardsParameters) -> dict:
     """Table 16: per standard at its threshold, the others' readings over the roads."""
     from collections import Counter
-
-    from ridecomfort_mj import road as road_mod
 
     vals = result.values()
     rows = {}

@@ -853,7 +853,7 @@ class WeightsResult(Result):
     note: str = value()
     weights_stats: dict[str, Any] = value(unit="1")
     relative_to_L5S1_axial: dict[str, Any] = value(unit="1", doc="E*_i / E*_L5S1_axial")
-    energies_stats: dict[str, Any] = value(unit="m^2 s, rad^2 s")
+    energies_stats: dict[str, Any] = value(unit="s", doc="E* of Eq. 82 (normalised by q0^2)")
     q0: dict[str, float] | None = value(unit="m, rad", doc="static deflections (Eq. 80)")
     neck_deflection: str | None = value()
     per_run: list[Any] = value()
