@@ -8,9 +8,17 @@ its unit in the field's metadata (``value(unit=..., key=...)``), so that
   the unit in it, e.g. ``"arc_reduction_pct"``) or, without one, under its own name;
 * ``Result.from_json(text)`` / ``from_dict(d)`` read such a file back into the same typed
   object (arrays come back as ``numpy.ndarray``, tuples as tuples, nested results as
-  results): ``type(r).from_json(r.to_json()) == r`` field by field;
+  results): ``type(r).from_json(r.to_json()) == r`` (two results are equal when they
+  write the same file);
 * ``Result.field_units()`` lists every field's unit (``"1"`` for a ratio or a count, ``""`` for
   text).
+
+Three things a file may need, declared, not coded per result: ``value(omit_none=True)``
+leaves a key out while its value is None; ``side(doc)`` is a field the result carries
+for its figures and other files (runs, arrays) that is neither written nor compared; the
+class variable ``rest`` names a dict field holding the keys a result does not type yet
+(written flat after the typed ones, filled with the unknown keys on reading). ``encode``
+is the JSON form of one value (a strict-JSON file overrides it).
 
 The conversion follows the annotations, so a subclass only declares fields. Supported
 annotations: ``float``, ``int``, ``str``, ``bool``, ``numpy.ndarray``, another dataclass,
@@ -51,13 +59,31 @@ R = TypeVar("R", bound="Result")
 _MISSING = dataclasses.MISSING
 
 
-def value(*, unit: str = "", key: str | None = None, default: Any = _MISSING, doc: str = ""):
+def value(
+    *,
+    unit: str = "",
+    key: str | None = None,
+    default: Any = _MISSING,
+    doc: str = "",
+    omit_none: bool = False,
+):
     """A result field with its unit, its JSON key (when the file's name differs from the
-    field's) and, optionally, a default (use ``default_factory``-free immutables only)."""
-    meta = {"unit": unit, "key": key, "doc": doc}
+    field's) and, optionally, a default (use ``default_factory``-free immutables only).
+    With `omit_none` the key is left out of the file while the value is None (files that
+    never had the key keep not having it)."""
+    meta = {"unit": unit, "key": key, "doc": doc, "omit_none": omit_none}
     if default is _MISSING:
         return dataclasses.field(metadata=meta)
     return dataclasses.field(default=default, metadata=meta)
+
+
+def side(doc: str = ""):
+    """A field the result carries for its figures and files (runs, arrays, the contents
+    of other files) that is neither written to its JSON nor compared; None when the result
+    was read back from JSON."""
+    return dataclasses.field(
+        default=None, compare=False, repr=False, metadata={"unit": "", "doc": doc, "side": True}
+    )
 
 
 def _plain(obj: Any) -> Any:
@@ -144,15 +170,40 @@ class Result:
 
     #: Name of the JSON file a writer puts the result in (``None``: the command decides).
     json_name: ClassVar[str | None] = None
+    #: The field (a dict) that holds the file's keys the result does not type: written
+    #: flat after the typed fields, and where unknown keys go on reading (``None``: every
+    #: key is typed and an unknown one is refused).
+    rest: ClassVar[str | None] = None
+
+    @staticmethod
+    def encode(v: Any) -> Any:
+        """The JSON form of one value: arrays to lists, numpy scalars to Python, NaN kept (a
+        strict-JSON file overrides it with an encoder that writes NaN as null)."""
+        return _plain(v)
+
+    @classmethod
+    def _written(cls) -> list[dataclasses.Field]:
+        """The fields written under their own key: not side fields, not :attr:`rest`."""
+        return [
+            f for f in dataclasses.fields(cls) if not f.metadata.get("side") and f.name != cls.rest
+        ]
 
     @classmethod
     def _keys(cls) -> list[tuple[str, str]]:
         """(field name, JSON key) pairs in field order."""
-        return [(f.name, f.metadata.get("key") or f.name) for f in dataclasses.fields(cls)]
+        return [(f.name, f.metadata.get("key") or f.name) for f in cls._written()]
 
     def to_dict(self) -> dict[str, Any]:
-        """The JSON-ready dict, under the file's keys."""
-        return {key: _plain(getattr(self, name)) for name, key in self._keys()}
+        """The JSON-ready dict, under the file's keys (then :attr:`rest`'s keys)."""
+        out = {}
+        for f in self._written():
+            v = getattr(self, f.name)
+            if v is None and f.metadata.get("omit_none"):
+                continue
+            out[f.metadata.get("key") or f.name] = self.encode(v)
+        if self.rest is not None:
+            out.update(self.encode(getattr(self, self.rest) or {}))
+        return out
 
     def to_json(self, indent: int | None = 2) -> str:
         """`to_dict` as JSON text (NaN written as ``NaN``, as Python's json does)."""
@@ -160,25 +211,28 @@ class Result:
 
     @classmethod
     def from_dict(cls: type[R], data: dict[str, Any]) -> R:
-        """The result written by `to_dict`; keys it does not know are refused by name."""
+        """The result written by `to_dict`; keys it does not know go to :attr:`rest` or,
+        without one, are refused by name."""
         if not isinstance(data, dict):
             raise ParameterError(f"{cls.__name__}: expected a JSON object, got {type(data)}")
         hints = typing.get_type_hints(cls)
-        fields = {f.name: f for f in dataclasses.fields(cls)}
         by_key = {key: name for name, key in cls._keys()}
         unknown = sorted(set(data) - set(by_key))
-        if unknown:
+        if unknown and cls.rest is None:
             raise ParameterError(
                 f"{cls.__name__}: unknown keys {unknown}; allowed: {sorted(by_key)}"
             )
-        kwargs = {}
+        kwargs: dict[str, Any] = {}
         for key, raw in data.items():
-            name = by_key[key]
-            kwargs[name] = _parse(hints.get(name, Any), raw, f"{cls.__name__}.{name}")
-        missing = [
-            n
-            for n, f in fields.items()
-            if n not in kwargs and f.default is _MISSING and f.default_factory is _MISSING
+            if key in by_key:
+                name = by_key[key]
+                kwargs[name] = _parse(hints.get(name, Any), raw, f"{cls.__name__}.{name}")
+        if cls.rest is not None:
+            kwargs[cls.rest] = {k: data[k] for k in data if k not in by_key}
+        missing = [  # by the file's key: what a reader of the file looks for
+            f.metadata.get("key") or f.name
+            for f in cls._written()
+            if f.name not in kwargs and f.default is _MISSING and f.default_factory is _MISSING
         ]
         if missing:
             raise ParameterError(f"{cls.__name__}: missing keys {missing}")
@@ -195,13 +249,12 @@ class Result:
         return {f.name: f.metadata.get("unit", "") for f in dataclasses.fields(cls)}
 
     def __eq__(self, other: object) -> bool:
+        """Equal when they write the same file (side fields are not compared)."""
         if type(other) is not type(self):
             return NotImplemented
-        return all(
-            _equal(getattr(self, f.name), getattr(other, f.name)) for f in dataclasses.fields(self)
-        )
+        return _equal(self.to_dict(), other.to_dict())
 
     __hash__ = None  # type: ignore[assignment]  # results hold arrays: not hashable
 
 
-__all__ = ["Result", "value"]
+__all__ = ["Result", "side", "value"]

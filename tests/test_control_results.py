@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from ridecomfort_mj import output
-from ridecomfort_mj.results import value
+from ridecomfort_mj.results import Result, side, value
 from ridecomfort_mj.studies import control_results as C
 
 #: control.json's keys of `study control --duration 2 --no-effort-budget` on main before
@@ -52,11 +52,12 @@ FIGURES = {
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
-class _Toy(C.FlatResult):
+class _Toy(Result):
     json_name: ClassVar[str] = "toy.json"
+    rest: ClassVar[str | None] = "other"
     arc: float = value(unit="s", key="arc_s")
     other: dict[str, Any] = dataclasses.field(default_factory=dict)
-    runs: Any = dataclasses.field(default=None, metadata={"json": False})
+    runs: Any = side("the runs")
 
 
 def test_flat_result_keeps_untyped_keys_and_skips_side_fields():

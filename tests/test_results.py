@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from ridecomfort_mj.errors import ParameterError
-from ridecomfort_mj.results import Result, value
+from ridecomfort_mj.results import Result, side, value
 
 
 @dataclass(frozen=True, eq=False)
@@ -76,3 +76,24 @@ def test_unknown_and_missing_keys_are_refused_by_name():
 def test_units_listed_by_field():
     assert Outer.field_units()["pair"] == "Hz"
     assert Inner.field_units() == {"rms": "m/s^2", "label": ""}
+
+
+@dataclass(frozen=True, eq=False)
+class Flat(Result):
+    rest = "other"
+    speed: float = value(unit="m/s", key="speed_m_s")
+    note: str | None = value(default=None, omit_none=True)
+    other: dict = field(default_factory=dict)
+    runs: object = side("the runs, for the figures")
+
+
+def test_rest_side_and_omit_none():
+    r = Flat.from_json('{"speed_m_s": 25.0, "seat": "rr"}')
+    assert (r.speed, r.other, r.note, r.runs) == (25.0, {"seat": "rr"}, None, None)
+    assert r.to_dict() == {"speed_m_s": 25.0, "seat": "rr"}  # note left out, runs not written
+    with_runs = Flat(25.0, other={"seat": "rr"}, runs=object())
+    assert with_runs == r  # a side field is not compared
+    assert Flat(25.0, note="x").to_dict() == {"speed_m_s": 25.0, "note": "x"}
+    assert Flat(25.0, other={"seat": "fl"}) != r
+    with pytest.raises(ParameterError, match="missing keys"):
+        Flat.from_dict({"seat": "rr"})

@@ -19,7 +19,6 @@ Every result has ``to_json()`` / ``from_json()`` (the files' established keys),
 from __future__ import annotations
 
 import dataclasses
-import typing
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any, ClassVar
@@ -31,7 +30,7 @@ from ridecomfort_mj.errors import ParameterError
 from ridecomfort_mj.passenger.parameters import PassengerParameters, preset_name
 from ridecomfort_mj.plotting import control as plots
 from ridecomfort_mj.progress import ProgressCallback, Stages, check
-from ridecomfort_mj.results import Result, _equal, _parse, _plain, value
+from ridecomfort_mj.results import Result, side, value
 from ridecomfort_mj.studies import control as S
 from ridecomfort_mj.studies import effort as E
 
@@ -63,90 +62,6 @@ def provenance(params: PassengerParameters | None = None, **extra) -> dict:
         "passenger_preset": preset_name(params),
         **extra,
     }
-
-
-def _side(doc: str) -> dict:
-    """The metadata of a result's field that is not written to its JSON file (runs,
-    figures' data, the other files' contents): not compared, not read back."""
-    return {"json": False, "doc": doc}
-
-
-@dataclasses.dataclass(frozen=True, eq=False)
-class FlatResult(Result):
-    """A result whose JSON file has more keys than it types: the typed fields under their
-    keys, then every other key of the file as it is (``other``); side fields are not
-    written. ``from_json(to_json())`` gives back the same typed fields and keys.
-
-    Examples
-    --------
-    A field typed under another key, and a key it does not type, both round-trip:
-
-    >>> from ridecomfort_mj.results import value
-    >>> @dataclasses.dataclass(frozen=True, eq=False)
-    ... class Toy(FlatResult):
-    ...     speed: float = value(unit="m/s", key="speed_m_s")
-    ...     other: dict = dataclasses.field(default_factory=dict)
-    >>> r = Toy.from_json('{"speed_m_s": 25.0, "seat": "rr"}')
-    >>> r.speed, r.other
-    (25.0, {'seat': 'rr'})
-    >>> r.to_dict()
-    {'speed_m_s': 25.0, 'seat': 'rr'}
-    >>> Toy.from_json(r.to_json()) == r
-    True
-    """
-
-    @classmethod
-    def _json_fields(cls) -> list[dataclasses.Field]:
-        return [f for f in dataclasses.fields(cls) if f.metadata.get("json", True)]
-
-    @classmethod
-    def _keys(cls) -> list[tuple[str, str]]:
-        return [
-            (f.name, f.metadata.get("key") or f.name)
-            for f in cls._json_fields()
-            if f.name != "other"
-        ]
-
-    def to_dict(self) -> dict[str, Any]:
-        """The JSON-ready dict: typed fields under their keys, then ``other``'s keys."""
-        out = {key: _plain(getattr(self, name)) for name, key in self._keys()}
-        out.update(_plain(getattr(self, "other", None) or {}))
-        return out
-
-    @classmethod
-    def from_dict(cls, data: dict[str, Any]):
-        """The result of a file written by :meth:`to_dict` (keys it does not type go to
-        ``other``)."""
-        hints = typing.get_type_hints(cls)
-        by_key = {key: name for name, key in cls._keys()}
-        kwargs = {
-            by_key[k]: _parse(hints.get(by_key[k], Any), v, f"{cls.__name__}.{by_key[k]}")
-            for k, v in data.items()
-            if k in by_key
-        }
-        kwargs["other"] = {k: v for k, v in data.items() if k not in by_key}
-        missing = [
-            key
-            for key, name in by_key.items()
-            if name not in kwargs and _field(cls, name).default is dataclasses.MISSING
-        ]
-        if missing:
-            raise ParameterError(f"{cls.__name__}: missing keys {missing}")
-        return cls(**kwargs)
-
-    def __eq__(self, other: object) -> bool:
-        if type(other) is not type(self):
-            return NotImplemented
-        return all(
-            _equal(_plain(getattr(self, f.name)), _plain(getattr(other, f.name)))
-            for f in self._json_fields()
-        )
-
-    __hash__ = None
-
-
-def _field(cls, name: str) -> dataclasses.Field:
-    return next(f for f in dataclasses.fields(cls) if f.name == name)
 
 
 # ---------------------------------------------------------------------------------------
@@ -369,7 +284,7 @@ _SCENE = "scene: car + seat + passenger in one model, two-way coupled"
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
-class ControlResult(FlatResult):
+class ControlResult(Result):
     """``study control``: passive vs active seat on one ride (Sections 5.4-5.7).
 
     The headline numbers are typed; every other key of ``control.json`` (every
@@ -455,6 +370,7 @@ class ControlResult(FlatResult):
     """
 
     json_name: ClassVar[str] = "control.json"
+    rest: ClassVar[str | None] = "other"  # every other key of control.json
 
     arc_passive: float = value(unit="s", doc="ARC of the passive seat (Eq. 84), whole run")
     arc_active: float = value(unit="s", doc="ARC with the active seat")
@@ -490,23 +406,11 @@ class ControlResult(FlatResult):
     command: str = value()
     parameter_files: dict[str, Any] | None = value(default=None)
     other: dict[str, Any] = dataclasses.field(default_factory=dict, metadata={"unit": ""})
-    runs: Any = dataclasses.field(
-        default=None,
-        repr=False,
-        metadata=_side("the runs (passive, active, ride, design, passenger, observer)"),
-    )
-    linear_vs_nonlinear: Any = dataclasses.field(
-        default=None, repr=False, metadata=_side("Fig. 40: studies.control.linear_vs_nonlinear")
-    )
-    linearization: dict | None = dataclasses.field(
-        default=None, repr=False, metadata=_side("linearization.json")
-    )
-    frequency_response: dict | None = dataclasses.field(
-        default=None, repr=False, metadata=_side("frequency_response.json")
-    )
-    passenger: Any = dataclasses.field(
-        default=None, repr=False, metadata=_side("the PassengerParameters the study ran on")
-    )
+    runs: Any = side("the runs (passive, active, ride, design, passenger, observer)")
+    linear_vs_nonlinear: Any = side("Fig. 40: studies.control.linear_vs_nonlinear")
+    linearization: dict | None = side("linearization.json")
+    frequency_response: dict | None = side("frequency_response.json")
+    passenger: Any = side("the PassengerParameters the study ran on")
 
     @property
     def coupling(self) -> str:
@@ -1100,7 +1004,6 @@ __all__ = [
     "ActuatorResult",
     "BackrestResult",
     "ControlResult",
-    "FlatResult",
     "LimitsResult",
     "actuator",
     "backrest",

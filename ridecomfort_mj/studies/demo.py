@@ -14,7 +14,7 @@ import shutil
 import tempfile
 import time
 import weakref
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 from types import SimpleNamespace
 from typing import Any, ClassVar
@@ -34,7 +34,7 @@ from ridecomfort_mj.plotting.demo import deflection_title
 from ridecomfort_mj.progress import ProgressCallback
 from ridecomfort_mj.progress import check as check_progress
 from ridecomfort_mj.render import Strip, StripPanel
-from ridecomfort_mj.results import Result, value
+from ridecomfort_mj.results import Result, side, value
 from ridecomfort_mj.scene import SceneRun
 from ridecomfort_mj.studies.simulate import seat_surface_channels
 
@@ -638,24 +638,21 @@ class DemoResult(Result):
     cg_heave_acc_rms: float = value(unit="m/s^2", doc="sprung CG, passive run, t >= t_start")
     unit_notes: dict[str, str] = value(key="units", doc="what each unit means")
     videos: dict[str, Any] = value()
-    video_note: str | None = value(default=None, doc="why the videos were skipped")
+    video_note: str | None = value(default=None, omit_none=True, doc="why the videos were skipped")
     # after the optional video_note, so with defaults (every demo writes them)
     parameters: dict[str, Any] = value(default=None)
     versions: dict[str, str] = value(default=None)
     timings_s: dict[str, float] = value(default=None, unit="s", doc="wall time")
     parameter_files: dict[str, Any] = value(default=None)
 
-    def to_dict(self) -> dict[str, Any]:
-        """As :meth:`Result.to_dict`; ``video_note`` only when the videos were skipped."""
-        d = super().to_dict()
-        if d["video_note"] is None:
-            del d["video_note"]
-        return d
+    recorded: Any = side(
+        "the runs (and videos) this result was made from; None when read from JSON"
+    )
 
     @property
     def runs(self) -> Any:
         """The demo's runs and rendered videos (ParameterError on a result read from JSON)."""
-        runs = self.__dict__.get("_runs")
+        runs = self.recorded
         if runs is None:
             raise ParameterError("this demo result was read from JSON: it has no runs")
         return runs
@@ -850,7 +847,7 @@ def study(
     }
     result = DemoResult.from_dict(json.loads(json.dumps(s, default=json_default)))
     runs = SimpleNamespace(runs=res, video_files=files, parameter_files=parameter_files or {})
-    object.__setattr__(result, "_runs", runs)  # not a field: never written, never compared
+    result = replace(result, recorded=runs)
     if work is not None:  # the videos' working folder goes with the result
         weakref.finalize(result, shutil.rmtree, work, ignore_errors=True)
     return result

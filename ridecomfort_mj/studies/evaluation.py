@@ -40,67 +40,27 @@ from ridecomfort_mj.metrics import locations, measured, record_evaluation
 from ridecomfort_mj.passenger import measured_input
 from ridecomfort_mj.plotting import evaluation as evaluation_plots
 from ridecomfort_mj.plotting import metrics as metrics_plots
-from ridecomfort_mj.results import Result, value
+from ridecomfort_mj.results import Result, side, value
 
 clean_json = record_evaluation.clean_json
 
 
 def _optional(unit: str = "", doc: str = ""):
     """A field left out of the file when None (the key was absent before)."""
-    return dataclasses.field(
-        default=None, metadata={"unit": unit, "key": None, "doc": doc, "omit_none": True}
-    )
-
-
-def _transient(doc: str):
-    """Arrays for the figures: kept on the result, never written."""
-    return dataclasses.field(
-        default=None,
-        compare=False,
-        repr=False,
-        metadata={"unit": "", "key": None, "doc": doc, "transient": True},
-    )
+    return value(default=None, omit_none=True, unit=unit, doc=doc)
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
 class _FileResult(Result):
-    """A result whose file has more keys than its typed fields (module docstring)."""
+    """A result whose file has more keys than its typed fields (module docstring): the
+    others in ``extra``, written as strict JSON (NaN as null)."""
 
-    @classmethod
-    def _written(cls) -> list[dataclasses.Field]:
-        return [
-            f
-            for f in dataclasses.fields(cls)
-            if not f.metadata.get("transient") and f.name != "extra"
-        ]
+    rest: ClassVar[str | None] = "extra"
 
-    def to_dict(self) -> dict[str, Any]:
-        """The file's dict: typed fields under their keys, then the ``extra`` keys."""
-        out: dict[str, Any] = {}
-        for f in self._written():
-            v = getattr(self, f.name)
-            if v is None and f.metadata.get("omit_none"):
-                continue
-            out[f.metadata.get("key") or f.name] = clean_json(v)
-        out.update(clean_json(getattr(self, "extra", None) or {}))
-        return out
-
-    @classmethod
-    def from_dict(cls, data: dict[str, Any]):
-        """The result of a file written by :meth:`to_dict` (unknown keys go to ``extra``)."""
-        if not isinstance(data, dict):
-            raise ParameterError(f"{cls.__name__}: expected a JSON object, got {type(data)}")
-        keys = {f.metadata.get("key") or f.name for f in cls._written()}
-        typed = {k: v for k, v in data.items() if k in keys}
-        extra = {k: v for k, v in data.items() if k not in keys}
-        return super().from_dict({**typed, "extra": extra})
-
-    def __eq__(self, other: object) -> bool:
-        if type(other) is not type(self):
-            return NotImplemented
-        return self.to_dict() == other.to_dict()
-
-    __hash__ = None
+    @staticmethod
+    def encode(v: Any) -> Any:
+        """Strict JSON: NaN and infinities as null (:func:`record_evaluation.clean_json`)."""
+        return clean_json(v)
 
 
 # ---------------------------------------------------------------------------------------
@@ -227,8 +187,8 @@ class EvaluationResult(_FileResult):
     drive: dict[str, Any] | None = _optional(doc="the driven passenger: ARC, deflections")  # noqa: RUF009
     plots: tuple[str, ...] | None = _optional(doc="the figures' file names")
     extra: dict[str, Any] | None = value(default=None, doc="the keys not yet typed")
-    figures: Any = _transient("arrays of the figures (bands, running r.m.s., drive)")  # noqa: RUF009
-    warning_lines: tuple[str, ...] = _transient("plausibility warnings, one line each")
+    figures: Any = side("arrays of the figures (bands, running r.m.s., drive)")
+    warning_lines: tuple[str, ...] = side("plausibility warnings, one line each")
 
     @property
     def arc_eq84(self) -> float | None:
@@ -289,20 +249,14 @@ class EvaluationTableResult(Result):
 
     json_name: ClassVar[str] = "table.json"
 
+    @staticmethod
+    def encode(v: Any) -> Any:
+        """Strict JSON: NaN and infinities as null (:func:`record_evaluation.clean_json`)."""
+        return clean_json(v)
+
     columns: tuple[tuple[str, str], ...] = value(doc="(column, unit) of the table")
     rows: list[dict[str, Any]] = value(doc="one row per record (column -> value)")
-    evaluations: Any = _transient("folder -> EvaluationResult")  # noqa: RUF009
-
-    def to_dict(self) -> dict[str, Any]:
-        """``columns`` and ``rows`` (the records' own files are in their folders)."""
-        return {"columns": [list(c) for c in self.columns], "rows": clean_json(self.rows)}
-
-    def __eq__(self, other: object) -> bool:
-        if type(other) is not type(self):
-            return NotImplemented
-        return self.to_dict() == other.to_dict()
-
-    __hash__ = None
+    evaluations: Any = side("folder -> EvaluationResult")
 
     def write_files(self, folder: str | os.PathLike) -> list[Path]:
         """Each record's folder (its JSON and report), ``table.csv`` and ``table.html``."""
@@ -534,8 +488,8 @@ class MetricsResult(_FileResult):
     bs6841_vdv: float | None = _optional(unit="m/s^1.75", doc="BS 6841 seat-pad VDV")
     plots: tuple[str, ...] | None = _optional(doc="the figures' file names")
     extra: dict[str, Any] | None = value(default=None, doc="the keys not yet typed")
-    figures: Any = _transient("(MeasuredRecord, measured.Evaluation) for the figures")  # noqa: RUF009
-    warning_lines: tuple[str, ...] = _transient("plausibility warnings, one line each")
+    figures: Any = side("(MeasuredRecord, measured.Evaluation) for the figures")
+    warning_lines: tuple[str, ...] = side("plausibility warnings, one line each")
 
     def plot(self, folder: str | os.PathLike) -> list[Path]:
         """``signals.png``, ``spectra.png``, ``running_rms.png`` into `folder`."""

@@ -38,7 +38,7 @@ from ridecomfort_mj.metrics import locations, passenger_response, record_evaluat
 from ridecomfort_mj.parameter_files import copy_parameter_files, parameter_record
 from ridecomfort_mj.plotting import simulate as plots
 from ridecomfort_mj.progress import ProgressCallback
-from ridecomfort_mj.results import Result, value
+from ridecomfort_mj.results import Result, side, value
 
 #: Largest speed [m/s]. assumed: 100 m/s = 360 km/h, above any road car; the ISO 8608
 #: roads and the Dugoff tyres describe road driving, and a faster run only builds a road
@@ -474,7 +474,6 @@ class SimulateResult(Result):
     """
 
     json_name: ClassVar[str] = "summary.json"
-    _optional: ClassVar[tuple[str, ...]] = ("passenger", "arc", "plots")
 
     cg_heave_acc_rms: float = value(unit="m/s^2", doc="sprung CG heave, whole run")
     seat: str = value(doc="seat track rated (fl, fr, rl, rr)")
@@ -498,20 +497,23 @@ class SimulateResult(Result):
     versions: dict[str, str] = value()
     mode: str = value()
     n_samples: int = value(unit="1")
-    passenger: dict[str, Any] | None = value(default=None, doc="scene and one-way only")
+    passenger: dict[str, Any] | None = value(
+        default=None, omit_none=True, doc="scene and one-way only"
+    )
     comfort: dict[str, Any] = value(default=None, doc="ISO 2631-1 etc. over t >= 1 s")
-    arc: dict[str, Any] | None = value(default=None, unit="s", doc="Eq. 84, with a passenger")
-    plots: list[str] | None = value(default=None)
+    arc: dict[str, Any] | None = value(
+        default=None, omit_none=True, unit="s", doc="Eq. 84, with a passenger"
+    )
+    plots: list[str] | None = value(default=None, omit_none=True)
 
-    def to_dict(self) -> dict[str, Any]:
-        """As :meth:`Result.to_dict`, without the keys a run of this mode does not have."""
-        d = super().to_dict()
-        return {k: v for k, v in d.items() if not (k in self._optional and v is None)}
+    recorded: Any = side(
+        "the runs (and videos) this result was made from; None when read from JSON"
+    )
 
     @property
     def runs(self) -> Any:
         """The recorded runs (ParameterError on a result read from JSON)."""
-        runs = self.__dict__.get("_runs")
+        runs = self.recorded
         if runs is None:
             raise ParameterError("this simulate result was read from JSON: it has no runs")
         return runs
@@ -702,7 +704,7 @@ def run(
         road_spec=road_spec,
         warnings=warnings,
     )
-    object.__setattr__(result, "_runs", runs)  # not a field: never written, never compared
+    result = dataclasses.replace(result, recorded=runs)
     return result
 
 
