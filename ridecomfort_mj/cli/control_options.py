@@ -109,14 +109,6 @@ def check_study_arguments(args) -> None:
     _cli_common.writable_out(args.out)
 
 
-def meta(params=None, **extra) -> dict:
-    """Provenance of a result file
-    (:func:`ridecomfort_mj.studies.control_results.provenance`)."""
-    from ridecomfort_mj.studies.control_results import provenance
-
-    return provenance(params, **extra)
-
-
 def execution(args):
     """The :class:`~ridecomfort_mj.studies.control.Execution` of the executor options
     (:func:`~ridecomfort_mj.cli.options.executor_from_args`)."""
