@@ -121,9 +121,9 @@ def test_simulated_time_bar_shows_simulated_seconds_and_an_eta():
     stages = _common.ProgressBar("study", total=3, file=io.StringIO(), disable=False)
     stages.stage("car run")
     stages.stage("design")
-    assert (
-        stages.bar.n == 2 and "2/3" in stages.file.getvalue() and "design" in stages.file.getvalue()
-    )
+    # two of three stages started, the stage now running named (tqdm's own layout is not
+    # asserted: a tqdm release may change it)
+    assert (stages.bar.n, stages.bar.total) == (2, 3) and "design" in stages.file.getvalue()
     stages.close()
 
 
