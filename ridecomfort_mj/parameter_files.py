@@ -40,9 +40,21 @@ from typing import Any
 from ridecomfort_mj import __version__
 from ridecomfort_mj.errors import ParameterError
 from ridecomfort_mj.io import inputs
-from ridecomfort_mj.io.atomic import atomic_write_bytes
-from ridecomfort_mj.passenger.parameters import PassengerParameters, Seat
+from ridecomfort_mj.io.atomic import atomic_write_bytes, params_dict
+from ridecomfort_mj.passenger.parameters import (
+    DEFAULT_PRESET,
+    LEGACY_PRESET,
+    LUMBAR_ACTUATIONS,
+    PASSENGER_PRESETS,
+    STEP_RULES,
+    PassengerParameters,
+    Seat,
+    StepRule,
+    passenger_preset,
+    preset_name,
+)
 from ridecomfort_mj.provenance import check_value, param_fields, provenance
+from ridecomfort_mj.settings import setting
 from ridecomfort_mj.vehicle.parameters import VehicleParameters
 
 KINDS: dict[str, type] = {
@@ -421,13 +433,156 @@ def copy_parameter_files(sources: Mapping[str, Any], folder: Path) -> list[Path]
     return written
 
 
+def is_parameter_file(value) -> bool:
+    """True if `value` names a file rather than a preset (a .toml name or an existing path)."""
+    text = str(value)
+    return text.lower().endswith(".toml") or Path(text).is_file()
+
+
+@dataclasses.dataclass(frozen=True)
+class ParameterChoice:
+    """Which vehicle, seat and passenger a run uses: presets, parameter files and the seat
+    adjustments, as a command's options give them (each field is the option of its name).
+
+    A command offers the fields it needs (``simulate`` all of them, ``evaluate`` the
+    passenger and the seat file, ``study control`` no seat file).
+
+    Examples
+    --------
+    >>> choice = ParameterChoice(lumbar_preload=60.0)
+    >>> p = choice.passenger_parameters()
+    >>> p.seat.backrest_lumbar_preload, choice.passenger_spec() == p
+    (60.0, True)
+    >>> ParameterChoice().passenger_spec() == DEFAULT_PRESET
+    True
+    """
+
+    passenger: str | None = setting(
+        DEFAULT_PRESET,
+        metavar="PRESET|FILE",
+        doc=f"passenger preset ({', '.join(PASSENGER_PRESETS)}; {LEGACY_PRESET} reproduces "
+        f"results made before the presets existed; docs/passenger.md, 'Presets') or a "
+        f"passenger parameter file (.toml; template: `ridecomfort params show passenger`)",
+    )
+    lumbar_preload: float | None = setting(
+        None,
+        unit="N",
+        lo=0.0,
+        hi=1000.0,
+        metavar="N",
+        doc="move the lumbar support along the backrest normal after the passenger has "
+        "settled until it pushes this force (a settled passenger; 0 = no target; "
+        "docs/passenger.md, 'Backrest supports')",
+    )
+    lumbar_actuation: str | None = setting(
+        None,
+        choices=LUMBAR_ACTUATIONS,
+        doc="F_cL through the lumbar pad (contact: nothing while the pad stands open) or on "
+        "L3 along the backrest normal whatever the gap (literal: every output then states "
+        "the share of time it pulls through air); default: the passenger's",
+    )
+    step_rule: StepRule | None = setting(
+        None,
+        choices=STEP_RULES,
+        doc="the RK4 step of the passenger, the scene and the controllers: limit = RK4's "
+        "hard stability limit with every one-sided element engaged (1 ms for the initial "
+        "stiffness set), margin = a 2x margin on it (0.5 ms; the earlier default); "
+        "default: the passenger's (limit; docs/speed.md, 'Step rule (default)')",
+    )
+    vehicle: Path | None = setting(
+        None,
+        kind=Path,
+        metavar="FILE",
+        doc="vehicle parameter file (TOML; template: `ridecomfort params show vehicle`); "
+        "default Table 13",
+    )
+    seat_params: Path | None = setting(
+        None,
+        kind=Path,
+        metavar="FILE",
+        doc="seat parameter file (TOML; template: `ridecomfort params show seat`); default "
+        "Tables 5 and 9 with the lumbar support moved to push 40 N (docs/passenger.md)",
+    )
+
+    def passenger_parameters(self) -> PassengerParameters:
+        """The passenger's parameters: the preset or file, with the seat of ``seat_params``
+        and the seat adjustments (ParameterError for a missing file or an unknown preset)."""
+        value = self.passenger
+        if value is not None and is_parameter_file(value):
+            if not Path(str(value)).is_file():
+                raise ParameterError(
+                    f"--passenger {value}: no such file (a preset name or an "
+                    f"existing .toml passenger file is allowed)"
+                )
+            params = load_passenger_file(value)
+        else:
+            params = passenger_preset(value)
+        if self.seat_params is not None:
+            params = dataclasses.replace(params, seat=load_seat_file(self.seat_params))
+        seat: dict[str, Any] = {}
+        if self.lumbar_preload is not None:
+            seat.update(
+                backrest_lumbar_preload=float(self.lumbar_preload), backrest_lumbar_position=0.0
+            )
+        if self.lumbar_actuation is not None:
+            seat["lumbar_actuation"] = self.lumbar_actuation
+        if seat:
+            params = dataclasses.replace(params, seat=dataclasses.replace(params.seat, **seat))
+        if self.step_rule is not None:
+            params = dataclasses.replace(params, step_rule=self.step_rule)
+        return params
+
+    def passenger_spec(self) -> str | PassengerParameters:
+        """The preset name of the passenger chosen, or its parameters when it is no preset
+        (a file, a seat file, a lumbar preload or actuation, the margin step rule)."""
+        params = self.passenger_parameters()
+        name = preset_name(params)
+        return params if name is None else name
+
+    def vehicle_parameters(self) -> VehicleParameters:
+        """The vehicle of the ``vehicle`` file (Table 13 without one)."""
+        return VehicleParameters() if self.vehicle is None else load_vehicle_file(self.vehicle)
+
+    def seat(self) -> Seat:
+        """The seat of the ``seat_params`` file (Tables 5 and 9 without one)."""
+        return Seat() if self.seat_params is None else load_seat_file(self.seat_params)
+
+    def sources(self) -> dict[str, Any]:
+        """The parameter files by kind (vehicle, seat, passenger; None: none; a passenger
+        preset is no file)."""
+        pas = self.passenger
+        return {
+            "vehicle": self.vehicle,
+            "seat": self.seat_params,
+            "passenger": pas if pas is not None and is_parameter_file(pas) else None,
+        }
+
+    def copy_into(self, out: Path, **used) -> dict:
+        """Copy the files chosen into ``out/parameters/`` and return their record for the
+        result JSON (:func:`parameter_record`; `used` maps a kind to what the run used)."""
+        sources = self.sources()
+        copy_parameter_files(sources, Path(out))
+        return parameter_record(sources, used)
+
+    def study_specs(self) -> tuple[str | dict, dict | None]:
+        """(passenger, vehicle) of a resumable study: the preset name or the fields of the
+        passenger's parameters; None or the fields of the vehicle file. Both enter the
+        study's parameters, so runs with other parameters are never mixed on resume."""
+        spec = self.passenger_spec()
+        passenger = spec if isinstance(spec, str) else params_dict(spec)
+        vehicle = None if self.vehicle is None else params_dict(self.vehicle_parameters())
+        return passenger, vehicle
+
+
 __all__ = [
     "KINDS",
     "PARAMETERS_DIR",
     "UNITS",
+    "ParameterChoice",
     "apply_values",
     "as_record",
     "copy_parameter_files",
+    "is_parameter_file",
     "load_file",
     "load_passenger_file",
     "load_seat_file",

@@ -160,7 +160,10 @@ def test_the_cli_flags_select_the_presets():
     assert passenger_spec_from_args(args) == "initial_settle_lumbar_40N"
     args = types.SimpleNamespace(passenger="initial_settle", lumbar_actuation="literal")
     assert passenger_spec_from_args(args) == "initial_settle_literal_lumbar"
-    with pytest.raises(ParameterError, match=r"--lumbar-preload -5: allowed 0\.\.1000 N"):
+    with pytest.raises(
+        ParameterError,
+        match=r"--lumbar-preload must be a finite number >= 0 N and <= 1000 N, got -5",
+    ):
         passenger_parameters_from_args(
             types.SimpleNamespace(passenger="initial_settle", lumbar_preload=-5.0)
         )

@@ -22,6 +22,7 @@ LAYERS: tuple[tuple[str, ...], ...] = (
         "ridecomfort_mj",
         "ridecomfort_mj.errors",
         "ridecomfort_mj.results",
+        "ridecomfort_mj.settings",
         "ridecomfort_mj.progress",
         "ridecomfort_mj.timing",
         "ridecomfort_mj.simcheck",

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import argparse
 from pathlib import Path
 
 from ridecomfort_mj.errors import ParameterError
@@ -22,7 +21,6 @@ def register(sub) -> None:
         "scene are measured with the native (C) and the Python tyre callback. "
         "Ratios are robust to other load on the machine; absolute real-time "
         "factors are not (the load average is recorded).",
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
     )
     p.add_argument("--out", type=Path, default=Path("results/bench"), help="output directory")
     p.add_argument("--duration", type=float, default=10.0, help="simulated seconds per run (> 0)")

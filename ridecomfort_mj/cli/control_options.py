@@ -14,8 +14,8 @@ from ridecomfort_mj.cli.options import (
     add_seed_argument,
     executor_from_args,
     passenger_parameters_from_args,
+    vehicle_from_args,
 )
-from ridecomfort_mj.cli.param_options import vehicle_from_args
 from ridecomfort_mj.errors import ParameterError
 
 

@@ -7,20 +7,21 @@ Parses the options, runs :func:`ridecomfort_mj.studies.demo.study` and hands its
 
 from __future__ import annotations
 
-import argparse
 import time
 from pathlib import Path
 
 from ridecomfort_mj import road as road_mod
 from ridecomfort_mj.cli import _common
 from ridecomfort_mj.cli.options import (
+    add_param_options,
     add_passenger_argument,
     add_road_argument,
     add_seed_argument,
     is_parameter_file,
     passenger_parameters_from_args,
+    seat_from_args,
+    vehicle_from_args,
 )
-from ridecomfort_mj.cli.param_options import add_param_options, seat_from_args, vehicle_from_args
 from ridecomfort_mj.errors import ParameterError
 
 #: What marks a demo folder written before manifests (replaced without --force).
@@ -40,7 +41,6 @@ def register(sub) -> None:
             "(passenger side view passive | active, magnified; the car over the road) and "
             "report.md into --out."
         ),
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
     )
     p.add_argument("--out", type=Path, default=Path("results/demo"), help="output directory")
     add_road_argument(p, "A", help="ISO 8608 class A-H")

@@ -65,8 +65,23 @@ COMMANDS: dict[str, str] = {
 _INVALID_CHOICE = re.compile(r"invalid choice: '(?P<value>[^']*)' \(choose from (?P<choices>.*)\)")
 
 
+class Formatter(argparse.ArgumentDefaultsHelpFormatter):
+    """Every option's help ends with its default, unless it says it already or has none."""
+
+    def _get_help_string(self, action):
+        text = action.help or ""
+        if "default" in text or action.default in (None, False, True, "", [], argparse.SUPPRESS):
+            return text
+        return super()._get_help_string(action)
+
+
 class Parser(argparse.ArgumentParser):
-    """argparse's parser whose invalid-choice errors name the closest valid choice."""
+    """argparse's parser whose invalid-choice errors name the closest valid choice and whose
+    help shows every option's default (:class:`Formatter`)."""
+
+    def __init__(self, *args, **kw):
+        kw.setdefault("formatter_class", Formatter)
+        super().__init__(*args, **kw)
 
     def error(self, message: str):
         m = _INVALID_CHOICE.search(message)

@@ -1,355 +1,107 @@
-"""Arguments shared by several commands: ``--passenger PRESET|FILE``,
-``--neck-deflection interface|joint``, the parameter files ``--vehicle FILE`` /
-``--seat-params FILE``, the effort budget, the road, seed and plots options and the executor
-options (``--workers N | --scheduler ADDR | --serial``, ``--dask``,
-``--tls-ca/--tls-cert/--tls-key``, ``--dask-config``) of every command that runs a batch.
+"""The command line's options, built from the settings of the library's configurations.
 
-``--passenger`` takes a preset name (``PASSENGER_PRESETS``) or a passenger parameter file
-(TOML, template: ``ridecomfort params show passenger``). ``--seat-params FILE``, where a
-command has it, then replaces the passenger's seat. :func:`copy_param_files` copies the
-files used into the result folder (``OUT/parameters/vehicle.toml``, ``seat.toml``,
-``passenger.toml``) and returns the record for the result's JSON.
+:func:`add_settings` adds the options of a configuration's
+:func:`~ridecomfort_mj.settings.setting` fields (flag, help, default, choices from the
+declaration) and :func:`from_args` makes the checked configuration of the parsed options.
+The groups every command shares are configurations of the library:
+:class:`~ridecomfort_mj.parameter_files.ParameterChoice` (``--passenger PRESET|FILE``, the
+seat adjustments, the step rule, ``--vehicle FILE``, ``--seat-params FILE``),
+:class:`~ridecomfort_mj.studies.distributed.ExecutorOptions` (``--workers N | --scheduler
+ADDR | --serial``, ``--dask``, ``--tls-*``, ``--dask-config``) and
+:class:`~ridecomfort_mj.studies.effort.EffortOptions` (the effort budget).
 """
 
 from __future__ import annotations
 
 import argparse
 import dataclasses
-import math
+import functools
 import sys
-from pathlib import Path
 from typing import Any
 
 from ridecomfort_mj.cli import _common
-from ridecomfort_mj.errors import ParameterError
-from ridecomfort_mj.io import params_dict
-from ridecomfort_mj.parameter_files import (
-    copy_parameter_files,
-    load_passenger_file,
-    load_seat_file,
-    load_vehicle_file,
-    parameter_record,
-)
-from ridecomfort_mj.passenger.model import DEFAULT_NECK_READING, NECK_READINGS
-from ridecomfort_mj.passenger.parameters import (
-    DEFAULT_PRESET,
-    LEGACY_PRESET,
-    LUMBAR_ACTUATIONS,
-    PASSENGER_PRESETS,
-    STEP_RULES,
-    PassengerParameters,
-    Seat,
-    passenger_preset,
-    preset_name,
-)
-from ridecomfort_mj.vehicle.parameters import VehicleParameters
+from ridecomfort_mj.parameter_files import ParameterChoice, is_parameter_file  # noqa: F401
+from ridecomfort_mj.passenger.model import DEFAULT_NECK_READING, NECK_SETTING
 
-#: Folder of a result where the parameter files used are copied.
+#: The passenger options of :class:`ParameterChoice` and its parameter-file options.
+PASSENGER = ("passenger", "lumbar_preload", "lumbar_actuation", "step_rule")
+FILES = ("vehicle", "seat_params")
 
 
 def add_passenger_argument(parser) -> None:
-    """Add ``--passenger PRESET|FILE`` (default the default preset), the seat
-    adjustments ``--lumbar-preload N`` and ``--lumbar-actuation contact|literal`` and the
-    step rule ``--step-rule limit|margin``, read by :func:`passenger_parameters_from_args`.
+    """``--passenger PRESET|FILE``, ``--lumbar-preload N``, ``--lumbar-actuation``,
+    ``--step-rule`` (:class:`ParameterChoice`)."""
+    add_settings(parser, ParameterChoice, only=PASSENGER)
 
-    An unknown name is a :class:`~ridecomfort_mj.errors.ParameterError` listing the valid
-    ones (exit 2), raised by :func:`passenger_parameters_from_args`."""
-    parser.add_argument(
-        "--passenger",
-        metavar="PRESET|FILE",
-        default=DEFAULT_PRESET,
-        help=f"passenger preset ({', '.join(PASSENGER_PRESETS)}; {LEGACY_PRESET} reproduces "
-        f"results made before the presets existed; docs/passenger.md, 'Presets') or a "
-        f"passenger parameter file (.toml; template: `ridecomfort params show passenger`)",
-    )
-    parser.add_argument(
-        "--lumbar-preload",
-        dest="lumbar_preload",
-        type=float,
-        default=None,
-        metavar="N",
-        help="move the lumbar support along the backrest normal after the passenger has "
-        "settled until it pushes N newtons (a settled passenger; 0 = no target; "
-        "docs/passenger.md, 'Backrest supports')",
-    )
-    parser.add_argument(
-        "--lumbar-actuation",
-        dest="lumbar_actuation",
-        choices=LUMBAR_ACTUATIONS,
-        default=None,
-        help="F_cL through the lumbar pad (contact: nothing while the pad stands open) or on "
-        "L3 along the backrest normal whatever the gap (literal: every output then states "
-        "the share of time it pulls through air); default: the passenger's",
-    )
-    parser.add_argument(
-        "--step-rule",
-        dest="step_rule",
-        choices=STEP_RULES,
-        default=None,
-        help="the RK4 step of the passenger, the scene and the controllers: limit = RK4's "
-        "hard stability limit with every one-sided element engaged (1 ms for the initial "
-        "stiffness set), margin = a 2x margin on it (0.5 ms; the earlier default); "
-        "default: the passenger's (limit; docs/speed.md, 'Step rule (default)')",
-    )
+
+def add_param_options(parser) -> None:
+    """``--vehicle FILE`` and ``--seat-params FILE`` (:class:`ParameterChoice`; not
+    ``--seat``: that names the seat *position* on simulate and sweep)."""
+    add_settings(parser, ParameterChoice, only=FILES)
+
+
+def choice(args) -> ParameterChoice:
+    """The :class:`ParameterChoice` of the parsed options (those the command has)."""
+    return from_args(ParameterChoice, args)
+
+
+def passenger_parameters_from_args(args):
+    """The passenger's parameters the options choose (``ParameterChoice.passenger_parameters``)."""
+    return choice(args).passenger_parameters()
+
+
+def passenger_spec_from_args(args):
+    """The preset name, or the parameters of a passenger that is no preset."""
+    return choice(args).passenger_spec()
+
+
+def vehicle_from_args(args):
+    return choice(args).vehicle_parameters()
+
+
+def seat_from_args(args):
+    return choice(args).seat()
+
+
+def copy_param_files(args, out, **used) -> dict:
+    return choice(args).copy_into(out, **used)
+
+
+def study_parameter_specs(args):
+    return choice(args).study_specs()
 
 
 def add_neck_argument(parser) -> None:
-    """Add ``--neck-deflection interface|joint`` (ARC's neck terms and the neck outputs)."""
-    parser.add_argument(
-        "--neck-deflection",
-        choices=NECK_READINGS,
-        default=DEFAULT_NECK_READING,
-        help="reading of the neck's axial/shear deflection for ARC's Neck terms and the "
-        "disc outputs: between the thorax's and the head's interface points (Tables 10-11, "
-        "the spec's) or the chain's joint coordinates (docs/metrics.md, ARC)",
-    )
-
-
-def is_parameter_file(value) -> bool:
-    """True if `value` names a file rather than a preset (a .toml name or an existing path)."""
-    text = str(value)
-    return text.lower().endswith(".toml") or Path(text).is_file()
-
-
-def passenger_parameters_from_args(args) -> PassengerParameters:
-    """The :class:`PassengerParameters` of ``args.passenger`` (preset or file), with the seat
-    of ``args.seat_params`` when that option is given."""
-    value = getattr(args, "passenger", None)
-    if value is not None and is_parameter_file(value):
-        if not Path(str(value)).is_file():
-            raise ParameterError(
-                f"--passenger {value}: no such file (a preset name or an "
-                f"existing .toml passenger file is allowed)"
-            )
-        params = load_passenger_file(value)
-    else:
-        params = passenger_preset(value)
-    seat_file = getattr(args, "seat_params", None)
-    if seat_file is not None:
-        params = dataclasses.replace(params, seat=load_seat_file(seat_file))
-    seat: dict[str, Any] = {}
-    preload = getattr(args, "lumbar_preload", None)
-    if preload is not None:
-        if not (math.isfinite(preload) and 0.0 <= preload <= 1000.0):
-            raise ParameterError(f"--lumbar-preload {preload:g}: allowed 0..1000 N (0 = no target)")
-        seat.update(backrest_lumbar_preload=float(preload), backrest_lumbar_position=0.0)
-    actuation = getattr(args, "lumbar_actuation", None)
-    if actuation is not None:
-        seat["lumbar_actuation"] = actuation
-    if seat:
-        params = dataclasses.replace(params, seat=dataclasses.replace(params.seat, **seat))
-    rule = getattr(args, "step_rule", None)
-    if rule is not None:
-        params = dataclasses.replace(params, step_rule=rule)
-    return params
-
-
-def add_effort_arguments(parser, *, duration_help: str) -> None:
-    """Add the effort-budget options (:class:`ridecomfort_mj.studies.effort.EffortBudget`):
-    ``--effort-budget-n``, ``--effort-budget-w``, ``--delay-ms``, ``--effort-duration``,
-    ``--robustness-roads``."""
-    from ridecomfort_mj.studies import effort as E
-
-    g = parser.add_argument_group("effort budget (R chosen from it; docs/control.md)")
-    g.add_argument(
-        "--effort-budget-n",
-        type=float,
-        default=E.DEFAULT_PEAK_FORCE_N,
-        metavar="N",
-        help="peak force of the strongest actuator on the reference road [N] (assumed "
-        "budget; 0 = no force budget)",
-    )
-    g.add_argument(
-        "--effort-budget-w",
-        type=float,
-        default=None,
-        metavar="W",
-        help="mean absolute actuator power on the reference road [W] (default: none)",
-    )
-    g.add_argument(
-        "--delay-ms",
-        type=float,
-        default=1e3 * E.ASSUMED_DELAY_S,
-        metavar="MS",
-        help="pure actuator delay the chosen design must be stable with [ms] (assumed)",
-    )
-    g.add_argument(
-        "--effort-duration",
-        type=float,
-        default=None,
-        metavar="S",
-        help=f"duration of the reference road (ISO 8608 class B, seed 0) [s]; {duration_help}",
-    )
-    g.add_argument(
-        "--robustness-roads",
-        default=",".join(E.ROBUSTNESS_ROADS),
-        metavar="ROADS",
-        help="comma-separated roads (A..H, bump) the chosen design must survive, with and "
-        "without the delay",
-    )
-
-
-def effort_budget_from_args(args, *, duration: float, speed: float):
-    """The :class:`~ridecomfort_mj.studies.effort.EffortBudget` of the effort options
-    (`duration` [s] when ``--effort-duration`` is not given; `speed` [m/s] the study's).
-    A bad value is a one-line :class:`ParameterError` naming the option."""
-    import math
-
-    from ridecomfort_mj import road as road_mod
-    from ridecomfort_mj.studies import effort as E
-
-    f, w, d = args.effort_budget_n, args.effort_budget_w, args.delay_ms
-    if not (math.isfinite(f) and f >= 0):
-        raise ParameterError(f"--effort-budget-n must be >= 0 N (0: no force budget), got {f}")
-    if w is not None and not (math.isfinite(w) and w > 0):
-        raise ParameterError(f"--effort-budget-w must be > 0 W, got {w}")
-    if f == 0 and w is None:
-        raise ParameterError("--effort-budget-n 0 needs --effort-budget-w (a budget is needed)")
-    if not (math.isfinite(d) and 0 <= d <= 500):
-        raise ParameterError(f"--delay-ms must lie in 0..500 ms, got {d}")
-    dur = duration if args.effort_duration is None else args.effort_duration
-    if not (math.isfinite(dur) and dur > 0):
-        raise ParameterError(f"--effort-duration must be > 0 s, got {dur}")
-    roads = road_mod.road_names(args.robustness_roads, what="--robustness-roads")
-    return E.EffortBudget(
-        peak_force_n=f or None,
-        mean_power_w=w,
-        duration=float(dur),
-        speed=speed,
-        delay=1e-3 * d,
-        robustness_roads=roads,
-    )
-
-
-def passenger_spec_from_args(args) -> str | PassengerParameters:
-    """The preset name of the passenger the options select, or its parameters when it is
-    no preset (a file, ``--seat-params``, ``--lumbar-preload``, ``--lumbar-actuation``,
-    ``--step-rule margin``)."""
-    params = passenger_parameters_from_args(args)
-    name = preset_name(params)
-    return params if name is None else name
+    """``--neck-deflection interface|joint`` (ARC's neck terms and the neck outputs)."""
+    add_field(parser, "neck_deflection", NECK_SETTING, DEFAULT_NECK_READING)
 
 
 def add_executor_options(parser, *, what: str = "runs") -> None:
-    """The executor options of a command that runs a batch of `what` (runs, points):
-    ``--workers N``, ``--scheduler ADDR`` or ``--serial`` (the last two exclusive),
-    ``--dask``, and the TLS options ``--tls-ca/--tls-cert/--tls-key`` / ``--dask-config``
-    of the Dask backends. :func:`executor_from_args` checks and reads them."""
-    g = parser.add_mutually_exclusive_group()
-    g.add_argument(
-        "--scheduler",
-        default=None,
-        metavar="tcp://HOST:PORT",
-        help=f"run the {what} on an existing Dask distributed scheduler",
-    )
-    g.add_argument("--serial", action="store_true", help=f"run the {what} in this process")
-    parser.add_argument(
-        "--workers",
-        type=int,
-        default=None,
-        help=f"local worker processes for the {what} (default: all cores)",
-    )
-    parser.add_argument(
-        "--dask",
-        action="store_true",
-        help="a local Dask cluster on loopback with --workers processes instead of a "
-        "process pool (needs the dask extra: pip install ridecomfort_mj[dask])",
-    )
-    _common.add_tls_arguments(parser)
+    """The options of :class:`~ridecomfort_mj.studies.distributed.ExecutorOptions`."""
+    from ridecomfort_mj.studies.distributed import ExecutorOptions
+
+    add_settings(parser, ExecutorOptions)
 
 
 def executor_from_args(args) -> dict:
-    """``{"backend", "workers", "scheduler"}`` of the options of :func:`add_executor_options`
-    (backend "serial", "processes" or "dask"), with the TLS settings applied to the Dask
-    config. A bad combination is a one-line :class:`ParameterError` naming the options:
-    ``--workers`` < 1, ``--serial`` with ``--workers`` (other than 1) or ``--dask``,
-    ``--scheduler`` with ``--workers`` (the scheduler's own workers run the batch), an
-    incomplete ``--tls-*`` triple."""
-    if args.workers is not None and args.workers < 1:
-        raise ParameterError(f"--workers must be >= 1, got {args.workers}")
-    if args.serial and (args.workers not in (None, 1) or args.dask):
-        raise ParameterError(
-            "--serial runs in this process; do not combine it with --workers or --dask"
-        )
-    if args.scheduler and args.workers is not None:
-        raise ParameterError(
-            "--workers starts local worker processes; with --scheduler the scheduler's own "
-            "workers run the batch: give one of them"
-        )
-    _common.apply_tls(args)
-    backend = "serial" if args.serial else "dask" if (args.scheduler or args.dask) else "processes"
-    return {"backend": backend, "workers": args.workers, "scheduler": args.scheduler}
+    """``{"backend", "workers", "scheduler"}`` of the executor options, checked."""
+    from ridecomfort_mj.studies.distributed import ExecutorOptions
+
+    return from_args(ExecutorOptions, args).resolve()
 
 
-def add_param_options(p) -> None:
-    """Add ``--vehicle FILE`` and ``--seat-params FILE`` to parser `p`.
+def add_effort_arguments(parser, *, duration_help: str = "") -> None:
+    """The options of :class:`~ridecomfort_mj.studies.effort.EffortOptions`."""
+    from ridecomfort_mj.studies.effort import EffortOptions
 
-    The seat's file option is ``--seat-params``, not ``--seat``: ``--seat`` already names
-    the seat *position* (fl, fr, rl, rr) on simulate and sweep, and a run needs both."""
-    p.add_argument(
-        "--vehicle",
-        type=Path,
-        default=None,
-        metavar="FILE",
-        help="vehicle parameter file (TOML; template: `ridecomfort params show "
-        "vehicle`); default Table 13",
-    )
-    p.add_argument(
-        "--seat-params",
-        dest="seat_params",
-        type=Path,
-        default=None,
-        metavar="FILE",
-        help="seat parameter file (TOML; template: `ridecomfort params show seat`); "
-        "default Tables 5 and 9 with the lumbar support moved to push 40 N (docs/passenger.md)",
-    )
+    add_settings(parser, EffortOptions, title="effort budget (R chosen from it; docs/control.md)")
 
 
-def vehicle_from_args(args) -> VehicleParameters:
-    """The vehicle parameters of ``--vehicle`` (Table 13 without it)."""
-    path = getattr(args, "vehicle", None)
-    return VehicleParameters() if path is None else load_vehicle_file(path)
+def effort_budget_from_args(args, *, duration: float, speed: float):
+    """The :class:`~ridecomfort_mj.studies.effort.EffortBudget` of the effort options."""
+    from ridecomfort_mj.studies.effort import EffortOptions
 
-
-def seat_from_args(args) -> Seat:
-    """The seat parameters of ``--seat-params`` (Tables 5 and 9 without it)."""
-    path = getattr(args, "seat_params", None)
-    return Seat() if path is None else load_seat_file(path)
-
-
-def copy_param_files(args, out: Path, **used) -> dict:
-    """Copy the parameter files named on the command line into ``out/parameters/`` and
-    return their record for the result JSON (:func:`ridecomfort_mj.parameter_files.
-    parameter_record`; `used` maps a kind to the parameter object the run used)."""
-    sources = parameter_sources(args)
-    copy_parameter_files(sources, Path(out))
-    return parameter_record(sources, used)
-
-
-def parameter_sources(args) -> dict:
-    """The parameter files of the options by kind (vehicle, seat, passenger; None: none,
-    and a passenger preset name is no file)."""
-    out = {}
-    for kind, attr in (("vehicle", "vehicle"), ("seat", "seat_params"), ("passenger", "passenger")):
-        path = getattr(args, attr, None)
-        if kind == "passenger" and (path is None or not is_parameter_file(path)):
-            path = None  # a preset name: recorded with the result, nothing to copy
-        out[kind] = path
-    return out
-
-
-def study_parameter_specs(args) -> tuple[str | dict, dict | None]:
-    """(passenger, vehicle) of a resumable study (``study weights|standards``): the preset
-    name when the passenger options select a preset, else the fields of the
-    PassengerParameters (a file, ``--seat-params``, ``--lumbar-preload`` ...); None or the
-    fields of the ``--vehicle`` file. Both enter the study's parameters, so runs with other
-    parameters are never mixed on resume."""
-    spec = passenger_spec_from_args(args)
-    passenger = spec if isinstance(spec, str) else params_dict(spec)
-    vehicle = (
-        None if getattr(args, "vehicle", None) is None else params_dict(vehicle_from_args(args))
-    )
-    return passenger, vehicle
+    return from_args(EffortOptions, args).budget(duration=duration, speed=speed)
 
 
 class _OldSpelling(argparse.Action):
@@ -366,7 +118,8 @@ class _OldSpelling(argparse.Action):
             "next release)",
             file=sys.stderr,
         )
-        setattr(namespace, self.dest, True if self.nargs == 0 else values)
+        flag = True if self.const is None else self.const
+        setattr(namespace, self.dest, flag if self.nargs == 0 else values)
 
 
 def old_spelling(parser, old: str, new: str, dest: str, **kw) -> None:
@@ -385,20 +138,15 @@ def old_spelling(parser, old: str, new: str, dest: str, **kw) -> None:
 def add_road_argument(
     parser, default: str = "A", *, many: bool = False, help: str = "", old: str | None = None
 ) -> None:
-    """The road option of every command: ``--road NAME`` (one road) or ``--roads A,B,...``
-    (several; `many`), a name of :data:`ridecomfort_mj.road.ROADS` (checked by
-    :func:`ridecomfort_mj.road.road_name` / ``road_names``). `old`: the command's former
-    spelling (``--road-class``; ``--road`` of a list), kept hidden for one release."""
-    if many:
-        parser.add_argument(
-            "--roads", default=default, help=help or "comma-separated roads (A..H, bump)"
-        )
-        if old:
-            old_spelling(parser, old, "--roads", "roads")
-    else:
-        parser.add_argument("--road", default=default, help=help or "ISO 8608 class A..H or 'bump'")
-        if old:
-            old_spelling(parser, old, "--road", "road")
+    """``--road NAME`` (one road) or ``--roads A,B,...`` (several; `many`), names of
+    :data:`ridecomfort_mj.road.ROADS`; `old`: the former spelling, hidden for one release."""
+    flag, dest = ("--roads", "roads") if many else ("--road", "road")
+    text = help or (
+        "comma-separated roads (A..H, bump)" if many else "ISO 8608 class A..H or 'bump'"
+    )
+    parser.add_argument(flag, default=default, help=text)
+    if old:
+        old_spelling(parser, old, flag, dest)
 
 
 def add_seed_argument(parser, help: str = "random-road seed (default 0)") -> None:
@@ -414,9 +162,8 @@ def add_plots_argument(parser, help: str = "skip the PNG plots") -> None:
 
 
 def add_executor_arguments(p) -> None:
-    """The executor options (:func:`~ridecomfort_mj.cli.options.add_executor_options`) and
-    --seed / --retry-failed / --no-progress of a resumable study."""
-    add_executor_options(p, what="runs")
+    """The executor options and --seed / --retry-failed / --no-progress of a resumable study."""
+    add_executor_options(p)
     p.add_argument(
         "--seed",
         type=int,
@@ -431,3 +178,65 @@ def executor_kwargs(args) -> dict:
     _common.writable_out(args.out)
     bar = None if args.no_progress else _common.ProgressBar(f"study {args.study}")
     return {**executor_from_args(args), "progress": bar, "retry_failed": args.retry_failed}
+
+
+def add_settings(parser, cls, *, only=None, skip=(), defaults=None, title=None) -> None:
+    """Add the options of configuration `cls`'s :func:`~ridecomfort_mj.settings.setting`
+    fields to `parser` (`only`/`skip`: field names; `defaults`: this command's own
+    defaults; `title`: an argument group). :func:`from_args` reads them back."""
+    from ridecomfort_mj import settings as S
+
+    target = parser if title is None else parser.add_argument_group(title)
+    groups: dict[str, Any] = {}
+    for f, s in S.settings(cls):
+        if (only is None or f.name in only) and f.name not in skip:
+            default = (defaults or {}).get(f.name, S.default_of(f))
+            into = target
+            if s.exclusive:
+                if s.exclusive not in groups:
+                    groups[s.exclusive] = target.add_mutually_exclusive_group()
+                into = groups[s.exclusive]
+            add_field(into, f.name, s, default, old_into=parser)
+
+
+def add_field(parser, name: str, s, default: Any = None, *, old_into=None) -> None:
+    """Add the option of one :class:`~ridecomfort_mj.settings.Setting` `s` of field `name`."""
+    from ridecomfort_mj import settings as S
+
+    flag = S.flag_of(name, s)
+    if not flag:
+        return
+    kw: dict[str, Any] = {"help": s.help(default), "metavar": s.metavar}
+    if isinstance(default, bool):
+        kw = {"help": kw["help"], "action": "store_false" if default else "store_true"}
+    elif s.append:
+        kw.update(action="append", default=list(default or ()), choices=s.choices)
+    else:
+        kind = s.kind or (type(default) if isinstance(default, (int, float)) else str)
+        if s.kind is None and default is None and (s.lo is not None or s.hi is not None):
+            kind = float
+        if s.parse is not None:
+            kind = functools.partial(_parsed, s.parse, flag)
+        kw.update(default=default, type=kind, nargs=s.nargs, choices=s.choices)
+    if flag.startswith("-"):
+        kw["dest"] = name
+    parser.add_argument(flag, **{k: v for k, v in kw.items() if v is not None})
+    if s.old:
+        kind_kw = {"nargs": 0, "const": not default} if isinstance(default, bool) else {}
+        old_spelling(old_into or parser, s.old, flag, name, **kind_kw)
+
+
+def _parsed(parse, flag: str, text: str):
+    return parse(text, flag)
+
+
+def from_args(cls, args, **given):
+    """The configuration `cls` of the parsed options (its setting fields found in `args`)
+    and `given` (the fields the command sets), checked with the options' names."""
+    from ridecomfort_mj import settings as S
+
+    values = {f.name: getattr(args, f.name) for f, _ in S.settings(cls) if hasattr(args, f.name)}
+    for f in dataclasses.fields(cls):
+        if f.name in values and isinstance(values[f.name], list):
+            values[f.name] = tuple(values[f.name])
+    return S.check(cls(**{**values, **given}), flags=True)

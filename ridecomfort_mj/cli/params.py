@@ -9,7 +9,6 @@ Markdown provenance table the READMEs show instead. Edit the file and pass it ba
 
 from __future__ import annotations
 
-import argparse
 import sys
 from pathlib import Path
 
@@ -28,7 +27,6 @@ def register(sub) -> None:
     actions = p.add_subparsers(dest="params_action", metavar="ACTION")
     s = actions.add_parser(
         "show",
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
         help="print a complete template: every field, unit, default, source",
         description="Print the TOML template of KIND (every field with "
         "its unit, default, allowed range and source).",

@@ -12,13 +12,15 @@ import sys
 from ridecomfort_mj.cli import _common
 from ridecomfort_mj.cli.options import (
     add_neck_argument,
+    add_param_options,
     add_passenger_argument,
     add_plots_argument,
     add_seed_argument,
     is_parameter_file,
     passenger_parameters_from_args,
+    seat_from_args,
+    vehicle_from_args,
 )
-from ridecomfort_mj.cli.param_options import add_param_options, seat_from_args, vehicle_from_args
 from ridecomfort_mj.errors import ParameterError
 
 

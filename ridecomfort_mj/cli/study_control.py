@@ -8,7 +8,6 @@ Each command parses, makes one call of :mod:`ridecomfort_mj.studies.control_resu
 
 from __future__ import annotations
 
-import argparse
 import dataclasses
 
 from ridecomfort_mj.cli import _common as _cli_common
@@ -16,20 +15,20 @@ from ridecomfort_mj.cli import control_options as co
 from ridecomfort_mj.cli.options import (
     add_effort_arguments,
     add_executor_options,
+    add_param_options,
     add_passenger_argument,
     add_plots_argument,
     add_road_argument,
+    copy_param_files,
     effort_budget_from_args,
+    vehicle_from_args,
 )
-from ridecomfort_mj.cli.param_options import add_param_options, copy_param_files, vehicle_from_args
 from ridecomfort_mj.errors import ParameterError
 
 
 def register_study(sub) -> None:
-    F = argparse.ArgumentDefaultsHelpFormatter
     p = sub.add_parser(
         "control",
-        formatter_class=F,
         help="passive vs active seat on a random road or the bump (Figs. 40-47, 49)",
         description="Car run over the road, then the passenger driven by the "
         "rear-right seat track, passive and with the observer-based "
@@ -68,7 +67,7 @@ def register_study(sub) -> None:
     p.set_defaults(func=run_control)
 
     for name, (what, options) in _SWEEPS.items():
-        p = sub.add_parser(name, formatter_class=F, help=what)
+        p = sub.add_parser(name, help=what)
         add_road_argument(p, "A")
         co.add_study_arguments(p)
         for flag, default, text in options:

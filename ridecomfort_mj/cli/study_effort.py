@@ -5,7 +5,6 @@ by :func:`ridecomfort_mj.output.write` (``sweep_effort.json``, ``.csv``, ``.png`
 
 from __future__ import annotations
 
-import argparse
 from pathlib import Path
 
 from ridecomfort_mj.cli import _common
@@ -18,7 +17,6 @@ from ridecomfort_mj.passenger.parameters import DEFAULT_PRESET, LEGACY_PRESET
 def register_study(sub) -> None:
     p = sub.add_parser(
         "sweep-effort",
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
         help="control at equal effort: ARC reduction vs peak force, power, ISO a_w,z and "
         "delay crossover per passenger preset (JSON, CSV, PNG)",
     )

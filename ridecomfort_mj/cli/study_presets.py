@@ -8,7 +8,6 @@ default").
 
 from __future__ import annotations
 
-import argparse
 from pathlib import Path
 
 from ridecomfort_mj.cli import _common
@@ -17,7 +16,6 @@ from ridecomfort_mj.cli import _common
 def register_study(sub) -> None:
     p = sub.add_parser(
         "presets",
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
         help="the default passenger's evidence: validation, Chapter 2 statements and seat "
         "contacts on roads A-C and the bump, per preset",
         description="For each passenger: apparent-mass and transmissibility peaks, the "

@@ -4,7 +4,6 @@
 
 from __future__ import annotations
 
-import argparse
 from pathlib import Path
 
 from ridecomfort_mj.cli import _common
@@ -21,10 +20,8 @@ from ridecomfort_mj.metrics import vdi2057
 
 
 def register_study(sub) -> None:
-    F = argparse.ArgumentDefaultsHelpFormatter
     p = sub.add_parser(
         "standards",
-        formatter_class=F,
         help="ISO 2631, BS 6841, VDI 2057 at each one's threshold of discomfort (Table 16)",
         description="Scale the road roughness until each standard reads its "
         "threshold (a_net 1.2 m/s², K 4) on the rear-right seat "

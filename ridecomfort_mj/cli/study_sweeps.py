@@ -11,8 +11,6 @@ points are runs of the study runner under ``--out/runs`` (parallel, resumable).
 
 from __future__ import annotations
 
-import argparse
-
 from ridecomfort_mj.cli import _common
 from ridecomfort_mj.cli.control_options import (
     add_observer_argument,
@@ -56,9 +54,7 @@ SWEEPS = {
 
 def register_study(sub) -> None:
     for command, (opt, dest, default, vhelp, help_) in SWEEPS.items():
-        p = sub.add_parser(
-            command, formatter_class=argparse.ArgumentDefaultsHelpFormatter, help=help_
-        )
+        p = sub.add_parser(command, help=help_)
         if command == "sweep-r":
             add_road_argument(p, "A,B,C,bump", many=True)
         else:

@@ -8,20 +8,18 @@ option the runs go in one process (cars batched through ``vehicle.run_many``).
 
 from __future__ import annotations
 
-import argparse
 import dataclasses
 from pathlib import Path
 
 from ridecomfort_mj.cli import _common
 from ridecomfort_mj.cli import options as opt
-from ridecomfort_mj.cli.param_options import add_param_options, copy_param_files
-from ridecomfort_mj.cli.param_options import study_parameter_specs as specs
+from ridecomfort_mj.cli.options import add_param_options, copy_param_files
+from ridecomfort_mj.cli.options import study_parameter_specs as specs
 
 
 def register_study(sub) -> None:
     p = sub.add_parser(
         "weights",
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
         help="ARC weights over N random roads (Section 4.2.2, Table 17)",
         description="N car runs over ISO 8608 roads, the rear-right passenger "
         "driven one-way by each; ARC energies and Eq. 83 weights, their mean, "

@@ -5,7 +5,6 @@ vehicle.total_mass=1200,1500] --out DIR``: a full-factorial sweep, resumable und
 
 from __future__ import annotations
 
-import argparse
 import sys
 from pathlib import Path
 
@@ -29,7 +28,6 @@ def register(sub) -> None:
     # when the parser is built: every other command starts without it
     p = sub.add_parser(
         "sweep",
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
         help="sweep speed, road, seat, backrest angle and parameter fields: one table + "
         "carpet plot",
         description="Every combination of the values given is one point, run on the "

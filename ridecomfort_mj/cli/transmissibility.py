@@ -3,7 +3,6 @@
 
 from __future__ import annotations
 
-import argparse
 from pathlib import Path
 
 from ridecomfort_mj.cli import _common
@@ -23,7 +22,6 @@ def register(sub) -> None:
             "ratios, apparent mass against published seated-human ranges), all of them in "
             "transmissibility_study.json, and PNG plots into --out."
         ),
-        formatter_class=argparse.ArgumentDefaultsHelpFormatter,
     )
     p.add_argument(
         "--out", type=Path, default=Path("results/transmissibility"), help="output directory"

@@ -10,6 +10,7 @@ positive), shear, rotary (see docs/passenger.md).
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import mujoco
@@ -26,6 +27,7 @@ from ridecomfort_mj.passenger.parameters import (  # noqa: F401  (INACTIVE_GAP r
     MUSCLES,
     PassengerParameters,
 )
+from ridecomfort_mj.settings import Setting
 from ridecomfort_mj.simcheck import RK4_STABILITY_LIMIT  # noqa: F401  (re-exported)
 
 SEAT_TRACK_JOINTS = ("seat_track_x", "seat_track_z", "seat_track_pitch")
@@ -50,6 +52,18 @@ EQUILIBRIUM_TOLERANCE = 1e-9  # N (N m for hinges): largest residual generalized
 #: 10-11), and ``"joint"``, the chain's joint coordinates. The first is the default.
 NECK_READINGS = ("interface", "joint")
 DEFAULT_NECK_READING = NECK_READINGS[0]
+#: The setting of a configuration's ``neck_deflection`` field (and its option).
+NECK_SETTING = Setting(
+    doc="reading of the neck's axial/shear deflection for ARC's Neck terms and the disc "
+    "outputs: between the thorax's and the head's interface points (Tables 10-11, the "
+    "spec's) or the chain's joint coordinates (docs/metrics.md, ARC)",
+    choices=NECK_READINGS,
+)
+
+
+def neck_setting():
+    """A configuration's ``neck_deflection`` field: :data:`NECK_SETTING`, default interface."""
+    return dataclasses.field(default=DEFAULT_NECK_READING, metadata={"setting": NECK_SETTING})
 
 
 def passenger_dof_joints() -> list[str]:

@@ -21,6 +21,7 @@ used.
 
 from __future__ import annotations
 
+import dataclasses
 import ipaddress
 import os
 import threading
@@ -31,6 +32,7 @@ from typing import Any
 
 from ridecomfort_mj.errors import ParameterError, StudyInputError
 from ridecomfort_mj.io import inputs
+from ridecomfort_mj.settings import setting
 
 
 class InsecureSchedulerWarning(UserWarning):
@@ -426,3 +428,81 @@ def run_dask(
         client.close()
         if cluster is not None:
             cluster.close()
+
+
+@dataclasses.dataclass(frozen=True)
+class ExecutorOptions:
+    """Where a batch of runs goes: this process, local worker processes, a local Dask
+    cluster or an existing Dask scheduler, with the TLS settings of the Dask backends
+    (each field is the command-line option of its name).
+
+    Examples
+    --------
+    >>> ExecutorOptions(workers=2).resolve()
+    {'backend': 'processes', 'workers': 2, 'scheduler': None}
+    >>> ExecutorOptions(serial=True, dask=True).resolve()  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    ridecomfort_mj.errors.ParameterError: --serial runs in this process; do not combine it ...
+    """
+
+    scheduler: str | None = setting(
+        None,
+        metavar="tcp://HOST:PORT",
+        exclusive="where",
+        doc="run the batch on an existing Dask distributed scheduler",
+    )
+    serial: bool = setting(False, exclusive="where", doc="run the batch in this process")
+    workers: int | None = setting(
+        None, kind=int, lo=1, doc="local worker processes for the batch (default: all cores)"
+    )
+    dask: bool = setting(
+        False,
+        doc="a local Dask cluster on loopback with --workers processes instead of a process "
+        "pool (needs the dask extra: pip install ridecomfort_mj[dask])",
+    )
+    tls_ca: str | None = setting(
+        None,
+        metavar="PEM",
+        doc="CA certificate for TLS to the Dask scheduler (with --tls-cert, --tls-key; use a "
+        "tls:// --scheduler). A scheduler can run code here: docs/studies.md",
+    )
+    tls_cert: str | None = setting(None, metavar="PEM", doc="this client's TLS certificate")
+    tls_key: str | None = setting(None, metavar="PEM", doc="this client's TLS private key")
+    dask_config: str | None = setting(
+        None,
+        metavar="YAML",
+        doc="a Dask config file with distributed.comm.tls settings, instead of --tls-*",
+    )
+
+    def resolve(self) -> dict:
+        """``{"backend", "workers", "scheduler"}`` (backend "serial", "processes" or
+        "dask"), the TLS settings applied to the Dask config. A bad combination is a
+        one-line ParameterError naming the options: --serial with --workers (other than 1)
+        or --dask, --scheduler with --workers (the scheduler's own workers run the batch),
+        an incomplete --tls-* triple."""
+        if self.workers is not None and self.workers < 1:
+            raise ParameterError(f"--workers must be >= 1, got {self.workers}")
+        if self.serial and (self.workers not in (None, 1) or self.dask):
+            raise ParameterError(
+                "--serial runs in this process; do not combine it with --workers or --dask"
+            )
+        if self.scheduler and self.workers is not None:
+            raise ParameterError(
+                "--workers starts local worker processes; with --scheduler the scheduler's "
+                "own workers run the batch: give one of them"
+            )
+        configure_tls(
+            tls_ca=self.tls_ca,
+            tls_cert=self.tls_cert,
+            tls_key=self.tls_key,
+            config_file=self.dask_config,
+        )
+        dask = self.scheduler or self.dask
+        backend = "serial" if self.serial else "dask" if dask else "processes"
+        return {"backend": backend, "workers": self.workers, "scheduler": self.scheduler}
+
+    @property
+    def chosen(self) -> bool:
+        """True if any executor option was given (False: the command's own default)."""
+        return bool(self.serial or self.dask or self.scheduler or self.workers)

@@ -45,6 +45,8 @@ from ridecomfort_mj.passenger.parameters import PassengerParameters, passenger_p
 from ridecomfort_mj.plotting import effort as plots
 from ridecomfort_mj.progress import ProgressCallback, Stages, check
 from ridecomfort_mj.results import Result, value
+from ridecomfort_mj.settings import check as check_settings
+from ridecomfort_mj.settings import setting
 from ridecomfort_mj.studies import control as S
 
 DEFAULT_PEAK_FORCE_N = 30.0
@@ -1006,3 +1008,75 @@ def control_study(
     )
     runs["budget_design"] = prob.design(choice.R)
     return res
+
+
+@dataclass(frozen=True)
+class EffortOptions:
+    """The effort budget as a command's options give it (each field is the option of its
+    name); :meth:`budget` makes the :class:`EffortBudget` of a study's ride.
+
+    Examples
+    --------
+    >>> EffortOptions(delay_ms=30.0).budget(duration=5.0, speed=20.0).delay
+    0.03
+    >>> EffortOptions(effort_budget_n=0.0).budget(duration=5.0, speed=20.0)  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    ridecomfort_mj.errors.ParameterError: --effort-budget-n 0 needs --effort-budget-w ...
+    """
+
+    effort_budget_n: float = setting(
+        DEFAULT_PEAK_FORCE_N,
+        unit="N",
+        lo=0.0,
+        metavar="N",
+        doc="peak force of the strongest actuator on the reference road (assumed budget; "
+        "0 = no force budget)",
+    )
+    effort_budget_w: float | None = setting(
+        None,
+        unit="W",
+        lo=0.0,
+        lo_open=True,
+        metavar="W",
+        doc="mean absolute actuator power on the reference road (default: none)",
+    )
+    delay_ms: float = setting(
+        1e3 * ASSUMED_DELAY_S,
+        unit="ms",
+        lo=0.0,
+        hi=500.0,
+        metavar="MS",
+        doc="pure actuator delay the chosen design must be stable with (assumed)",
+    )
+    effort_duration: float | None = setting(
+        None,
+        unit="s",
+        lo=0.0,
+        lo_open=True,
+        metavar="S",
+        doc="duration of the reference road (ISO 8608 class B, seed 0); default: the "
+        "study's --duration",
+    )
+    robustness_roads: str = setting(
+        ",".join(ROBUSTNESS_ROADS),
+        metavar="ROADS",
+        doc="comma-separated roads (A..H, bump) the chosen design must survive, with and "
+        "without the delay",
+    )
+
+    def budget(self, *, duration: float, speed: float) -> EffortBudget:
+        """The budget on the reference road of `duration` [s] (when ``effort_duration`` is
+        None) at `speed` [m/s]; a bad value is a one-line ParameterError naming the option."""
+        check_settings(self, flags=True)
+        if self.effort_budget_n == 0 and self.effort_budget_w is None:
+            raise ParameterError("--effort-budget-n 0 needs --effort-budget-w (a budget is needed)")
+        dur = duration if self.effort_duration is None else self.effort_duration
+        return EffortBudget(
+            peak_force_n=self.effort_budget_n or None,
+            mean_power_w=self.effort_budget_w,
+            duration=float(dur),
+            speed=speed,
+            delay=1e-3 * self.delay_ms,
+            robustness_roads=road_mod.road_names(self.robustness_roads, what="--robustness-roads"),
+        )
