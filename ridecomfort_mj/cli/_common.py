@@ -99,37 +99,6 @@ def out_folder(args, legacy=()):
     )
 
 
-def add_tls_arguments(p) -> None:
-    """``--tls-ca/--tls-cert/--tls-key`` and ``--dask-config`` for the Dask backends."""
-    p.add_argument(
-        "--tls-ca",
-        default=None,
-        metavar="PEM",
-        help="CA certificate for TLS to the Dask scheduler (with --tls-cert, --tls-key; "
-        "use a tls:// --scheduler). A scheduler can run code here: docs/studies.md",
-    )
-    p.add_argument("--tls-cert", default=None, metavar="PEM", help="this client's TLS certificate")
-    p.add_argument("--tls-key", default=None, metavar="PEM", help="this client's TLS private key")
-    p.add_argument(
-        "--dask-config",
-        default=None,
-        metavar="YAML",
-        help="a Dask config file with distributed.comm.tls settings, instead of --tls-*",
-    )
-
-
-def apply_tls(args) -> None:
-    """Put the ``--tls-*`` / ``--dask-config`` settings into the Dask config (StudyInputError)."""
-    from ridecomfort_mj.studies import distributed
-
-    distributed.configure_tls(
-        tls_ca=args.tls_ca,
-        tls_cert=args.tls_cert,
-        tls_key=args.tls_key,
-        config_file=args.dask_config,
-    )
-
-
 def add_rating_arguments(parser) -> None:
     """The options of how a record is rated, shared by ``metrics`` and ``evaluate``:
     --exposure-hours, --method, --f-max (checked by :func:`check_rating_arguments`)."""
