@@ -88,6 +88,20 @@ def raise_terminated(signum, frame) -> None:
     raise Terminated(signum)
 
 
+@contextlib.contextmanager
+def sigterm_as_interrupt():
+    """SIGTERM raises :class:`Terminated` inside the block (the previous handler comes
+    back after it); outside the main thread it does nothing (signals are handled there)."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    old = signal.signal(signal.SIGTERM, raise_terminated)
+    try:
+        yield
+    finally:  # None: a handler not set from Python; the default then
+        signal.signal(signal.SIGTERM, signal.SIG_DFL if old is None else old)
+
+
 def _defer_sigint(signum, frame) -> None:
     _PENDING.append(signum)
 

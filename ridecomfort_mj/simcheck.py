@@ -9,6 +9,9 @@ warnings and the simulated time.
 
 from __future__ import annotations
 
+import contextlib
+import sys
+
 import mujoco
 
 from ridecomfort_mj.errors import DivergenceError
@@ -19,6 +22,28 @@ rounded down: the passenger's and the scene's step rules and the tyre slip loop 
 
 #: Warnings that do not invalidate a run: none today. A name added here is ignored.
 HARMLESS_WARNINGS: frozenset[str] = frozenset()
+
+
+@contextlib.contextmanager
+def held_warnings(echo: bool = False):
+    """Hold MuJoCo's warning text (printed by the C library, e.g. "Nan, Inf or huge value in
+    QACC ...") inside the block: ``with held_warnings() as held:`` collects each message in
+    the list `held`; with `echo` each is printed to stderr as it comes instead. The previous
+    warning handler comes back after the block."""
+    held: list[str] = []
+    previous = mujoco.get_mju_user_warning()
+
+    def handler(msg: str) -> None:
+        if echo:
+            print(f"MuJoCo warning: {msg}", file=sys.stderr)
+        else:
+            held.append(msg)
+
+    mujoco.set_mju_user_warning(handler)
+    try:
+        yield held
+    finally:
+        mujoco.set_mju_user_warning(previous)
 
 
 def warning_counts(data: mujoco.MjData) -> dict[str, int]:

@@ -28,7 +28,6 @@ import os
 import re
 import signal
 import sys
-import threading
 import traceback
 from pathlib import Path
 
@@ -39,7 +38,7 @@ from ridecomfort_mj.errors import (
     RideComfortError,
     Terminated,
     did_you_mean,
-    raise_terminated,
+    sigterm_as_interrupt,
 )
 
 COMMANDS_DIR = Path(__file__).resolve().parent
@@ -189,24 +188,12 @@ _COMMAND_LINE: list[str] = []
 
 def _run_command(args, debug: bool) -> int:
     """Call the parsed command, holding MuJoCo's warning text back (see :func:`main`)."""
+    from ridecomfort_mj import simcheck
     from ridecomfort_mj.cli import _common
 
     _common.COMMAND_LINE[:] = _COMMAND_LINE
-    import mujoco
-
-    held: list[str] = []
-    previous = mujoco.get_mju_user_warning()
-    mujoco.set_mju_user_warning(
-        lambda msg: print(f"MuJoCo warning: {msg}", file=sys.stderr) if debug else held.append(msg)
-    )
-    main_thread = threading.current_thread() is threading.main_thread()
-    old_term = signal.signal(signal.SIGTERM, raise_terminated) if main_thread else None
-    try:
+    with simcheck.held_warnings(echo=debug) as held, sigterm_as_interrupt():
         code = int(args.func(args) or 0)
-    finally:
-        mujoco.set_mju_user_warning(previous)
-        if main_thread:  # None: a handler not set from Python; the default then
-            signal.signal(signal.SIGTERM, signal.SIG_DFL if old_term is None else old_term)
     if code == 0:
         for msg in dict.fromkeys(" ".join(m.split()) for m in held):
             print(f"ridecomfort: warning: MuJoCo: {msg}", file=sys.stderr)
