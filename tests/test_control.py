@@ -4,6 +4,7 @@ against a hand case, actuator dynamics, bad configurations, the CLI."""
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 
@@ -204,6 +205,10 @@ def test_actuator_power_is_force_times_relative_velocity():
         return d
 
     plant.reset = reset
+    # at this rigid motion the pads' dampers pull them open (contact force 0), and an open
+    # pad passes no active force (actuators.contact_gate, tested below): the power
+    # formula is checked on the ungated actuators
+    plant = dataclasses.replace(plant, pad_force_adr=None)
     F = np.array([10.0, 7.0, 5.0])
     x0 = np.zeros(50)
     x0[0] = 1.0

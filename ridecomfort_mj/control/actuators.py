@@ -278,6 +278,50 @@ class ActuatorDynamics:
         return u
 
 
+def contact_gate(u: np.ndarray, pad_force: np.ndarray, gated: np.ndarray) -> np.ndarray:
+    """The active force a backrest pad passes on to the back (push-only pads).
+
+    The lumbar and thorax actuators F_cL, F_cT act along the pad's line between backrest
+    and spine. A pad only pushes: while it stands open (its contact force is 0) it passes
+    no active force, and it cannot pull the back harder than its own compression pushes
+    (the total ``F_pad + F_active`` stays >= 0; a stronger pull lifts the pad off). So for
+    each gated actuator j: ``u_j = 0`` if ``pad_force_j <= 0``, else ``max(u_j,
+    -pad_force_j)``. `pad_force` is the pad's contact force at the last sample (the
+    actuatorfrc sensor read at x_(k-1), the same latency as the observer's measurements),
+    `gated` the actuators it applies to (F_cH is not gated: it moves the cushion, which
+    carries the pelvis by its own one-sided element).
+
+    Parameters
+    ----------
+    u : ndarray (3,)
+        Applied force after the actuator dynamics [N] (F_cH, F_cL, F_cT).
+    pad_force : ndarray (3,)
+        Contact force of each actuator's pad [N], >= 0 (pushing).
+    gated : ndarray (3,) of bool
+        The actuators whose force goes through a push-only pad.
+
+    Returns
+    -------
+    ndarray (3,)
+        The force passed on [N].
+
+    Examples
+    --------
+    An open lumbar pad passes nothing; a closed thorax pad passes a push and a pull only
+    down to its own compression force; the hip is not gated:
+
+    >>> import numpy as np
+    >>> gated = np.array([False, True, True])
+    >>> contact_gate(np.array([-5.0, 8.0, -12.0]), np.array([0.0, 0.0, 10.0]), gated)
+    array([ -5.,   0., -10.])
+    """
+    out = np.array(u, float)
+    for j in np.flatnonzero(gated):
+        f = float(pad_force[j])
+        out[j] = 0.0 if f <= 0.0 else max(out[j], -f)
+    return out
+
+
 def pade_phase(f, T: float) -> np.ndarray:
     """Closed-form phase [rad] of the first-order Padé delay ``(1 - sT/2)/(1 + sT/2)`` at
     frequency `f` [Hz]: ``-2 atan(π f T)`` (the pure delay's is ``-2π f T``).

@@ -16,7 +16,7 @@ from mujoco import rollout as mj_rollout
 
 from ridecomfort_mj import passenger as psg
 from ridecomfort_mj.control import native as native_mod
-from ridecomfort_mj.control.actuators import IDEAL, Actuators
+from ridecomfort_mj.control.actuators import IDEAL, Actuators, contact_gate
 from ridecomfort_mj.control.lqg import LQGDesign
 from ridecomfort_mj.control.lqg import design as lqg_design
 from ridecomfort_mj.control.plant import (
@@ -565,6 +565,10 @@ def run_closed_loop(
         z = np.zeros(M.shape[1])
         y_eq = comp.y_eq
     what = f"closed loop ({plant.name})"
+    gate_adr = gated = None
+    if plant.pad_force_adr is not None and np.any(plant.pad_force_adr >= 0):
+        gated = plant.pad_force_adr >= 0
+        gate_adr = np.where(gated, plant.pad_force_adr, 0)
     lib = None
     if native is not False and _native_applies(
         plant, comp, state_feedback, use_w if comp else False
@@ -614,6 +618,8 @@ def run_closed_loop(
             u = -(K @ (xt if state_feedback else xh))
             f_cmd[k] = u
             u = dyn.step(u)
+            if gate_adr is not None:  # pad forces at x_(k-1): the sensors of the last step
+                u = contact_gate(u, data.sensordata[gate_adr], gated)
             data.ctrl[ids] = u
         plant.set_inputs(data, k)
         if comp is not None and use_w:
@@ -722,6 +728,8 @@ def _filter_entry(lib, plant, data, comp, actuators, xh0, use_applied, f_cmd, f_
     e.xh, e.z = xh.ctypes.data, z.ctypes.data
     e.n = plant.n_steps
     e.rec_xh, e.rec_cmd, e.rec_app = (xh_rec.ctypes.data, f_cmd.ctypes.data, f_app.ctypes.data)
+    gate = plant.pad_force_adr
+    e.gate[:] = [-1, -1, -1] if gate is None else [int(a) for a in gate]
     if lib.rc_register(ctypes.byref(e)) < 0:
         raise RuntimeError("native closed loop: too many runs registered at once")
     return e, keep

@@ -317,6 +317,38 @@ class Plant:
     #: entry. Without them the closed loop runs the Python loop.
     input_ctrl: tuple[np.ndarray, np.ndarray] | None = None
     disturbance_reads: tuple[tuple[str, int], ...] | None = None
+    #: Sensordata address of the contact-force sensor of each actuator's push-only pad,
+    #: -1 for an actuator not gated (:func:`pad_force_sensors`; actuators.contact_gate).
+    pad_force_adr: np.ndarray | None = None
+
+
+def pad_force_sensors(model: mujoco.MjModel, seat, prefix: str = "") -> np.ndarray:
+    """Per seat actuator (F_cH, F_cL, F_cT) the sensordata address of the contact force
+    of the push-only pad its force goes through, or -1 (:func:`~ridecomfort_mj.control.
+    actuators.contact_gate`): F_cH none (it moves the cushion); F_cL the lumbar pad's
+    unless ``seat.lumbar_actuation`` is "literal" (the force then acts on L3 across any
+    gap); F_cT the thorax pad's; no pad with ``seat.backrest_contact`` "two_sided" (such
+    a pad may pull).
+
+    Examples
+    --------
+    >>> from ridecomfort_mj.passenger.parameters import Seat
+    >>> from ridecomfort_mj.passenger.mjcf import build_passenger_spec
+    >>> m = build_passenger_spec().compile()
+    >>> adr = pad_force_sensors(m, Seat())
+    >>> int(adr[0]), bool(adr[1] >= 0 and adr[2] >= 0)
+    (-1, True)
+    >>> [int(a) for a in pad_force_sensors(m, Seat(lumbar_actuation="literal"))][:2]
+    [-1, -1]
+    """
+    out = np.full(3, -1, dtype=np.int32)
+    if seat.backrest_contact == "two_sided":
+        return out
+    for j, which in ((1, "lumbar"), (2, "thorax")):
+        if which == "lumbar" and seat.lumbar_actuation == "literal":
+            continue
+        out[j] = model.sensor(f"{prefix}force_backrest_{which}_contact").adr[0]
+    return out
 
 
 def seat_track_accelerations(
@@ -444,4 +476,5 @@ def one_way_plant(pm: psg.PassengerModel, inp: psg.SeatTrackInput) -> Plant:
         name="one-way passenger",
         input_ctrl=(drive_ids, acc),
         disturbance_reads=(*tuple(("ctrl", int(i)) for i in drive_ids), ("qpos", int(pitch_q))),
+        pad_force_adr=pad_force_sensors(m, pm.params.seat),
     )

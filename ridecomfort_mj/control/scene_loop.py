@@ -9,10 +9,10 @@ import numpy as np
 
 from ridecomfort_mj import passenger as psg
 from ridecomfort_mj import scene as scene_mod
-from ridecomfort_mj.control.actuators import IDEAL, Actuators
+from ridecomfort_mj.control.actuators import IDEAL, Actuators, contact_gate
 from ridecomfort_mj.control.closed_loop import ClosedLoopRun, Compensator, compensator
 from ridecomfort_mj.control.lqg import LQGDesign
-from ridecomfort_mj.control.plant import CONTROL_INPUTS, MEASUREMENTS
+from ridecomfort_mj.control.plant import CONTROL_INPUTS, MEASUREMENTS, pad_force_sensors
 from ridecomfort_mj.simcheck import check_warnings
 
 # ---------------------------------------------------------------------------------------
@@ -52,6 +52,9 @@ class SceneLoop:
         The car's free joint (measured disturbances only).
     gravity : float, optional
         |g| [m/s²] added back to the accelerometer (default: the model's).
+    seat : Seat, optional
+        The passenger's seat: its push-only pads gate the lumbar and thorax forces
+        (:func:`~ridecomfort_mj.control.actuators.contact_gate`); None: no gate.
 
     Attributes
     ----------
@@ -103,6 +106,7 @@ class SceneLoop:
         actuators: Actuators = IDEAL,
         chassis_joint: str = "chassis_free",
         gravity: float | None = None,
+        seat=None,
     ):
         h = model.opt.timestep
         self.comp = (
@@ -113,6 +117,12 @@ class SceneLoop:
         self.cost = getattr(controller, "cost", None)
         self.act = actuators
         self.ids = np.array([model.actuator(prefix + a).id for a in CONTROL_INPUTS])
+        # the push-only pads' contact gate (none without a seat: a stand-in model)
+        self.gated = self.gate_adr = None
+        if seat is not None:
+            adr = pad_force_sensors(model, seat, prefix)
+            if np.any(adr >= 0):
+                self.gated, self.gate_adr = adr >= 0, np.where(adr >= 0, adr, 0)
         self.madr = np.array([model.sensor(prefix + s).adr[0] for s in MEASUREMENTS])
         self.use_w = self.comp.Gamma_w is not None
         if self.use_w:
@@ -177,6 +187,8 @@ class SceneLoop:
         u = -(self.comp.K @ self.xh)
         self.force_cmd.append(u)
         u = self.dyn.step(u)
+        if self.gated is not None:  # pad forces at x_(k-1): the sensors of the last step
+            u = contact_gate(u, data.sensordata[self.gate_adr], self.gated)
         data.ctrl[self.ids] = u
         self.u_prev = u
         self.force.append(u)
@@ -227,7 +239,9 @@ def run_scene_closed_loop(
     DivergenceError
         Non-finite actuator forces (or a divergence detected by the scene run).
     """
-    loop = None if controller is None else SceneLoop(sc.model, controller, actuators=actuators)
+    loop = None
+    if controller is not None:
+        loop = SceneLoop(sc.model, controller, actuators=actuators, seat=sc.pm.params.seat)
     run = scene_mod.run_scene(sc, road, speed=speed, duration=duration, on_step=loop, **kw)
     bad = [0]
     if loop is not None and not np.all(np.isfinite(np.asarray(loop.force))):

@@ -21,7 +21,7 @@ from ridecomfort_mj import native_build as _nb
 from ridecomfort_mj.vehicle import native as _native
 
 SOURCE = Path(__file__).with_name("closed_loop.c")
-ABI_VERSION = 2
+ABI_VERSION = 3
 
 _P = ctypes.c_void_p
 _D = ctypes.c_double
@@ -67,6 +67,7 @@ class FilterEntry(ctypes.Structure):
         ("rec_xh", _P),
         ("rec_cmd", _P),
         ("rec_app", _P),
+        ("gate", _I * 3),
     ]
 
 

@@ -6,7 +6,7 @@
  * at the step's start state x_k, after the position and velocity sensors; RK4 calls the
  * callback three more times per step and those calls leave ctrl as it is)
  *
- *   record x̂_k;  u_cmd = -K x̂_k;  u = actuator(u_cmd);  ctrl[seat] = u;
+ *   record x̂_k;  u_cmd = -K x̂_k;  u = gate(actuator(u_cmd));  ctrl[seat] = u;
  *   x̂_{k+1} = M [x̂_k; u (or u_cmd); y_k - y_eq; w_k],   M = [Φ Γu Γy (Γw)].
  *
  * y_k: the three measurement sensors (positions, evaluated before this callback), w_k:
@@ -65,11 +65,12 @@ typedef struct {
   double* rec_xh;          /* n x nx */
   double* rec_cmd;         /* n x 3 */
   double* rec_app;         /* n x 3 */
+  int gate[3];             /* sensordata address of each actuator's pad force, -1: none */
 } rc_filter;
 
 static rc_filter* entries[RC_MAX_ENTRIES];
 
-int rc_abi_version(void) { return 2; }
+int rc_abi_version(void) { return 3; }
 int rc_entry_size(void) { return (int)sizeof(rc_filter); }
 
 int rc_register(rc_filter* e) {
@@ -137,6 +138,14 @@ static void filter_step(rc_filter* e, mjData* d) {
     u[i] = ucmd[i];
   }
   actuator_step(e, u);
+  /* contact_gate: a push-only pad passes no force while open and pulls at most by its own
+   * force; the pad-force sensors still hold x_(k-1) (acc stage, evaluated after this call) */
+  for (int i = 0; i < 3; i++) {
+    if (e->gate[i] >= 0) {
+      double f = d->sensordata[e->gate[i]];
+      u[i] = f <= 0.0 ? 0.0 : (u[i] < -f ? -f : u[i]);
+    }
+  }
   for (int i = 0; i < 3; i++) d->ctrl[e->act[i]] = u[i];
   if (k < e->n) {
     for (int i = 0; i < 3; i++) {
