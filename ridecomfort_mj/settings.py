@@ -122,6 +122,10 @@ class Setting:
             return
         if self.lo is None and self.hi is None:
             return
+        if isinstance(value, (tuple, list)):  # a list option: every value in the range
+            for v in value:
+                self.check(name, v)
+            return
         if isinstance(value, bool):
             raise ParameterError(f"{name} must be {self.allowed()}, got {value!r}")
         try:

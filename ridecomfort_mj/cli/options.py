@@ -15,7 +15,6 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import functools
 import sys
 from typing import Any
 
@@ -216,18 +215,18 @@ def add_field(parser, name: str, s, default: Any = None, *, old_into=None) -> No
         if s.kind is None and default is None and (s.lo is not None or s.hi is not None):
             kind = float
         if s.parse is not None:
-            kind = functools.partial(_parsed, s.parse, flag)
+            kind = str  # parsed in from_args: argparse would swallow the parse's error
         kw.update(default=default, type=kind, nargs=s.nargs, choices=s.choices)
     if flag.startswith("-"):
         kw["dest"] = name
     parser.add_argument(flag, **{k: v for k, v in kw.items() if v is not None})
     if s.old:
-        kind_kw = {"nargs": 0, "const": not default} if isinstance(default, bool) else {}
+        kind_kw = (
+            {"nargs": 0, "const": not default}
+            if isinstance(default, bool)
+            else {"type": kw.get("type")}
+        )
         old_spelling(old_into or parser, s.old, flag, name, **kind_kw)
-
-
-def _parsed(parse, flag: str, text: str):
-    return parse(text, flag)
 
 
 def from_args(cls, args, **given):
@@ -236,6 +235,9 @@ def from_args(cls, args, **given):
     from ridecomfort_mj import settings as S
 
     values = {f.name: getattr(args, f.name) for f, _ in S.settings(cls) if hasattr(args, f.name)}
+    for f, s in S.settings(cls):
+        if s.parse is not None and isinstance(values.get(f.name), str):
+            values[f.name] = s.parse(values[f.name], S.flag_of(f.name, s))
     for f in dataclasses.fields(cls):
         if f.name in values and isinstance(values[f.name], list):
             values[f.name] = tuple(values[f.name])
