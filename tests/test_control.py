@@ -421,8 +421,11 @@ def test_cli_study_control_short_run(tmp_path, capsys):
         (["study", "control", "--road", "Z"], "--road must be one of A, B, C, D, E, F, G, H, bump"),
         (["study", "control", "--road", "Z"], "got 'Z'"),
         (["study", "backrest", "--serial", "--workers", "2"], "--serial runs in this process"),
-        (["study", "actuator", "--workers", "0"], "--workers must be >= 1, got 0"),
-        (["study", "control", "--duration", "-1"], "--duration must be > 0"),
+        (["study", "actuator", "--workers", "0"], "--workers must be a finite number >= 1, got 0"),
+        (
+            ["study", "control", "--duration", "-1"],
+            "--duration must be a finite number > 0 s, got -1.0",
+        ),
         (["study", "backrest", "--angles", "0,x"], "--angles must be comma-separated numbers"),
         (["study", "actuator", "--delays-ms", "-3"], "--delays-ms must be >= 0"),
     ],

@@ -384,7 +384,7 @@ def test_cli_comfort_design_writes_the_same_keys(tmp_path):
             ["study", "control", "--design", "comfort", "--comfort-weights", "seat=1"],
             "channel=rho pairs",
         ),
-        (["study", "control", "--R", "-1"], "--R must be a positive number"),
+        (["study", "control", "--R", "-1"], "--R must be a finite number > 0 1/N^2, got -1.0"),
         (["study", "sweep-r", "--R-values", "0"], "--R-values must be > 0"),
         (
             ["study", "sweep-r", "--roads", "A,Q"],

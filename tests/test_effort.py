@@ -172,11 +172,23 @@ def test_budget_and_flags_are_checked():
     [
         (["study", "sweep-effort", "--passenger", "nobody"], "unknown passenger preset 'nobody'"),
         (["study", "sweep-effort", "--R-values", "1e-4,-1"], "--R-values must be > 0"),
-        (["study", "sweep-effort", "--effort-budget-n", "-5"], "--effort-budget-n must be >= 0"),
+        (
+            ["study", "sweep-effort", "--effort-budget-n", "-5"],
+            "--effort-budget-n must be a finite number >= 0 N",
+        ),
         (["study", "sweep-effort", "--effort-budget-n", "0"], "needs --effort-budget-w"),
-        (["study", "sweep-effort", "--max-delay-ms", "0"], "--max-delay-ms must lie in"),
-        (["study", "control", "--delay-ms", "-1"], "--delay-ms must lie in 0..500 ms"),
-        (["study", "control", "--effort-budget-w", "0"], "--effort-budget-w must be > 0 W"),
+        (
+            ["study", "sweep-effort", "--max-delay-ms", "0"],
+            "--max-delay-ms must be a finite number > 0 ms and <= 500 ms",
+        ),
+        (
+            ["study", "control", "--delay-ms", "-1"],
+            "--delay-ms must be a finite number >= 0 ms and <= 500 ms",
+        ),
+        (
+            ["study", "control", "--effort-budget-w", "0"],
+            "--effort-budget-w must be a finite number > 0 W",
+        ),
         (["study", "control", "--robustness-roads", "A,Q"], "--robustness-roads must be"),
     ],
 )

@@ -11,6 +11,8 @@ observer-based LQR in the loop (:func:`ridecomfort_mj.control.run_closed_loop`).
 * :func:`backrest_sweep` — β sweep with a new equilibrium, linearization and design per β.
 * :func:`limits_study` — force limits and push-only actuators (Section 5.10).
 * :func:`linear_vs_nonlinear` — Fig. 40: linear subsystem vs nonlinear model.
+* :class:`RideOptions` — a study's ride and observer as a command's options give them;
+  :func:`number_list` and :func:`parse_texts` read the options given as text.
 """
 
 from __future__ import annotations
@@ -21,9 +23,9 @@ import json
 import math
 import os
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, ClassVar
 
 import control as ct
 import numpy as np
@@ -35,6 +37,8 @@ from ridecomfort_mj import road as road_mod
 from ridecomfort_mj.errors import ParameterError
 from ridecomfort_mj.passenger.parameters import PassengerParameters
 from ridecomfort_mj.progress import ProgressCallback, Stages
+from ridecomfort_mj.settings import Setting, flag_of, setting, settings
+from ridecomfort_mj.settings import check as check_settings
 from ridecomfort_mj.studies import benchmark, runner
 from ridecomfort_mj.studies.transmissibility import RoughRide, rough_ride_input
 
@@ -93,6 +97,131 @@ class Execution:
     workers: int | None = None
     scheduler: str | None = None
     progress: ProgressCallback | None = None
+
+
+# ---------------------------------------------------------------------------------------
+# the options of the active-seat studies, as a command gives them
+# ---------------------------------------------------------------------------------------
+
+
+def number_list(
+    text: str,
+    flag: str,
+    *,
+    lo: float | None = None,
+    hi: float | None = None,
+    lo_open: bool = False,
+    unit: str = "",
+) -> tuple[float, ...]:
+    """The numbers of comma-separated option `text`, each in the range `lo`..`hi`.
+
+    Parameters
+    ----------
+    text : str
+        What the user wrote (``"0,10,20"``).
+    flag : str
+        The option named in the error.
+    lo, hi, lo_open, unit
+        The allowed range of each number, as :class:`~ridecomfort_mj.settings.Setting`'s.
+
+    Returns
+    -------
+    tuple of float
+
+    Raises
+    ------
+    ParameterError
+        Not numbers, none, or one out of the range (one line naming `flag`).
+
+    Examples
+    --------
+    >>> number_list("0, 10,20", "--angles")
+    (0.0, 10.0, 20.0)
+    >>> number_list("1e-4,-1", "--R-values", lo=0.0, lo_open=True, unit="1/N^2")
+    Traceback (most recent call last):
+    ...
+    ridecomfort_mj.errors.ParameterError: --R-values must be > 0 1/N^2 each, got -1
+    """
+    try:
+        values = tuple(float(v) for v in str(text).split(",") if v.strip())
+    except ValueError:
+        values = ()
+    if not values:
+        raise ParameterError(f"{flag} must be comma-separated numbers, got {text!r}")
+    rule = Setting(doc="", lo=lo, hi=hi, lo_open=lo_open, unit=unit)
+    for v in values:
+        try:
+            rule.check(flag, v)
+        except ParameterError:
+            allowed = rule.allowed().removeprefix("a finite number ")
+            raise ParameterError(f"{flag} must be {allowed} each, got {v:g}") from None
+    return values
+
+
+def parse_texts(obj: Any, parsers: Mapping[str, Callable[[str, str], Any]]) -> None:
+    """Set each field of frozen dataclass `obj` named in `parsers` whose value is text (as a
+    command line gives it) to ``parse(text, flag)``: the value it stands for, or a
+    ParameterError naming the option."""
+    for f, s in settings(obj):
+        v = getattr(obj, f.name)
+        if f.name in parsers and isinstance(v, str):
+            object.__setattr__(obj, f.name, parsers[f.name](v, flag_of(f.name, s)))
+
+
+def _integer(text: str, flag: str) -> int:
+    try:
+        return int(text)
+    except ValueError:
+        raise ParameterError(f"{flag} must be an integer, got {text!r}") from None
+
+
+@dataclass(frozen=True)
+class RideOptions:
+    """The ride of an active-seat study and its observer, as a command's options give them
+    (each field is the option of its name; an error names the option).
+
+    The road's name is made canonical (``"b"`` -> ``"B"``); a field given as text (the
+    command line's) is read by its parser in :attr:`parsers`.
+
+    Examples
+    --------
+    >>> RideOptions(road="b", duration=2.0).road
+    'B'
+    >>> RideOptions(duration=0.0)
+    Traceback (most recent call last):
+    ...
+    ridecomfort_mj.errors.ParameterError: --duration must be a finite number > 0 s, got 0.0
+    """
+
+    road: str = setting("A", doc="ISO 8608 class A..H or 'bump'")
+    duration: float = setting(10.0, unit="s", lo=0.0, lo_open=True, doc="simulated time")
+    speed: float = setting(SPEED, unit="m/s", lo=0.0, lo_open=True, doc="car speed")
+    seed: int = setting(0, old="--road-seed", doc="random-road seed")
+    observer: str = setting(
+        "spec",
+        choices=ctl.OBSERVERS,
+        doc="spec: the three seat displacement sensors, disturbances as noise (Eq. 88-89); "
+        "seat-track-input: an extension that also measures the seat-track motion "
+        "(accelerometer + rate gyro)",
+    )
+
+    #: Field -> ``parse(text, flag)`` of its value given as text.
+    parsers: ClassVar[dict[str, Callable[[str, str], Any]]] = {"seed": _integer}
+
+    def __post_init__(self) -> None:
+        parse_texts(self, self.parsers)
+        check_settings(self, flags=True)
+        object.__setattr__(self, "road", road_mod.road_name(self.road, what="--road"))
+
+    def ride(self) -> dict[str, Any]:
+        """The ride's and the observer's keywords of the study functions."""
+        return dict(
+            road=self.road,
+            duration=self.duration,
+            speed=self.speed,
+            seed=self.seed,
+            observer=self.observer,
+        )
 
 
 def seat_track_input(car: vehicle.CarRun, seat: str = SEAT) -> psg.SeatTrackInput:

@@ -12,6 +12,10 @@
 * :func:`backrest` - passive and active ARC vs backrest angle -> :class:`BackrestResult`;
 * :func:`limits` - force limits and push-only bladders -> :class:`LimitsResult`.
 
+Each study's options as a command gives them are a configuration next to it
+(:class:`ControlOptions`, :class:`ActuatorOptions`, :class:`BackrestOptions`,
+:class:`LimitsOptions`; their ``keywords()`` are the study function's keywords).
+
 Every result has ``to_json()`` / ``from_json()`` (the files' established keys),
 ``summary()`` (the console text) and, where the study draws figures, ``plot(folder)``.
 """
@@ -19,7 +23,9 @@ Every result has ``to_json()`` / ``from_json()`` (the files' established keys),
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Sequence
+import functools
+import math
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any, ClassVar
 
@@ -31,6 +37,7 @@ from ridecomfort_mj.passenger.parameters import PassengerParameters, preset_name
 from ridecomfort_mj.plotting import control as plots
 from ridecomfort_mj.progress import ProgressCallback, Stages, check
 from ridecomfort_mj.results import Result, side, value
+from ridecomfort_mj.settings import setting
 from ridecomfort_mj.studies import control as S
 from ridecomfort_mj.studies import effort as E
 
@@ -466,6 +473,126 @@ class ControlResult(Result):
         return plots.save_figures(figs, folder)
 
 
+def comfort_weights_text(text: str, flag: str = "--comfort-weights") -> dict[str, float]:
+    """The comfort weights rho [s^4/m^2] per channel of option text ``seat_z=RHO,...``.
+
+    Parameters
+    ----------
+    text : str
+        Comma-separated ``channel=rho`` pairs, channels of
+        :data:`ridecomfort_mj.control.COMFORT_CHANNELS`.
+    flag : str
+        The option named in the error.
+
+    Returns
+    -------
+    dict of str to float
+
+    Raises
+    ------
+    ParameterError
+        An unknown channel, no number, or a negative or non-finite rho.
+
+    Examples
+    --------
+    >>> comfort_weights_text("seat_z=0.3, head_z=1")
+    {'seat_z': 0.3, 'head_z': 1.0}
+    """
+    out = {}
+    for item in text.split(","):
+        name, sep, val = item.partition("=")
+        name = name.strip()
+        if not sep or name not in ctl.COMFORT_CHANNELS:
+            raise ParameterError(
+                f"{flag} must be channel=rho pairs with channels "
+                f"{', '.join(ctl.COMFORT_CHANNELS)}, got {item!r}"
+            )
+        try:
+            v = float(val)
+        except ValueError:
+            raise ParameterError(f"{flag}: {name} needs a number, got {val!r}") from None
+        if not (math.isfinite(v) and v >= 0):
+            raise ParameterError(f"{flag}: {name} must be >= 0 s^4/m^2, got {v}")
+        out[name] = v
+    return out
+
+
+@dataclasses.dataclass(frozen=True)
+class ControlOptions(S.RideOptions):
+    """``study control``'s ride and design, as its options give them (each field is the
+    option of its name; an error names the option). :meth:`keywords` are those of
+    :func:`control`.
+
+    Examples
+    --------
+    >>> ControlOptions(design="comfort", comfort_weights="seat_z=0.3").comfort_weights
+    {'seat_z': 0.3}
+    >>> ControlOptions(design="comfort", kind="continuous")
+    Traceback (most recent call last):
+    ...
+    ridecomfort_mj.errors.ParameterError: --design comfort needs --kind discrete
+    """
+
+    mode: str = setting(
+        "one-way",
+        choices=("one-way", "scene"),
+        doc="one-way: car run, then the passenger driven by its seat motion (as the "
+        "dissertation); scene: car + passenger in one model, two-way",
+    )
+    kind: str = setting(
+        "discrete",
+        choices=("discrete", "continuous"),
+        doc="design on the discrete (dlqr/dlqe) or continuous (lqr/lqe) linearization",
+    )
+    design: str = setting(
+        "arc",
+        choices=("arc", "comfort"),
+        doc="arc: the spec's LQR cost (Eq. 86-87); comfort: ARC plus the ISO-weighted seat "
+        "and head accelerations (beyond the spec)",
+    )
+    R: float = setting(
+        ctl.R_TABLE18, unit="1/N^2", lo=0.0, lo_open=True, doc="control weight R (Table 18)"
+    )
+    comfort_weights: dict[str, float] | None = setting(
+        None,
+        metavar="seat_z=RHO,seat_x=RHO,head_z=RHO",
+        doc="comfort weights rho [s^4/m^2] per channel (default: the recommended design of "
+        "docs/control.md); only with --design comfort",
+    )
+    crossover_delay: bool = setting(
+        True,
+        flag="--no-crossover",
+        doc="skip the search for the delay at which active becomes worse than passive",
+    )
+    effort_budget: bool = setting(
+        True,
+        flag="--no-effort-budget",
+        doc="skip the design chosen from the effort budget (one-way mode only)",
+    )
+
+    parsers: ClassVar[dict[str, Callable[[str, str], Any]]] = {
+        **S.RideOptions.parsers,
+        "comfort_weights": comfort_weights_text,
+    }
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        if self.comfort_weights is not None and self.design != "comfort":
+            raise ParameterError("--comfort-weights needs --design comfort")
+        if self.design == "comfort" and self.kind != "discrete":
+            raise ParameterError("--design comfort needs --kind discrete")
+
+    @property
+    def uses_budget(self) -> bool:
+        """Whether the study also chooses R from an effort budget (one-way mode only)."""
+        return self.effort_budget and self.mode == "one-way"
+
+    def keywords(self) -> dict[str, Any]:
+        """The keywords of :func:`control` (without passenger, car, budget, progress)."""
+        names = ("mode", "kind", "design", "R", "comfort_weights", "crossover_delay")
+        return {**self.ride(), **{n: getattr(self, n) for n in names}}
+
+
 def _control_result(flat: dict, **sides) -> ControlResult:
     r = ControlResult.from_dict(flat)
     return dataclasses.replace(r, **sides)
@@ -737,6 +864,54 @@ class ActuatorResult(Result):
         return "\n".join(lines)
 
 
+def _numbers(**rule) -> Callable[[str, str], tuple[float, ...]]:
+    return functools.partial(S.number_list, **rule)
+
+
+@dataclasses.dataclass(frozen=True)
+class ActuatorOptions(S.RideOptions):
+    """``study actuator``'s ride and sweeps, as its options give them (None: the module's
+    sweep; text: comma-separated). :meth:`keywords` are those of :func:`actuator`.
+
+    Examples
+    --------
+    >>> ActuatorOptions(delays_ms="0,20").keywords()["delays"]
+    (0.0, 0.02)
+    """
+
+    delays_ms: tuple[float, ...] | None = setting(
+        None, unit="ms", doc="comma-separated delays (default: the study's sweep)"
+    )
+    pade_delays_ms: tuple[float, ...] | None = setting(
+        None,
+        unit="ms",
+        doc="comma-separated first-order Pade delays (default: the study's sweep, to 300 ms)",
+    )
+    bandwidths_hz: tuple[float, ...] | None = setting(
+        None, unit="Hz", doc="comma-separated break frequencies (default: the study's sweep)"
+    )
+
+    parsers: ClassVar[dict[str, Callable[[str, str], Any]]] = {
+        **S.RideOptions.parsers,
+        "delays_ms": _numbers(lo=0.0, unit="ms"),
+        "pade_delays_ms": _numbers(lo=0.0, unit="ms"),
+        "bandwidths_hz": _numbers(lo=0.0, lo_open=True, unit="Hz"),
+    }
+
+    def keywords(self) -> dict[str, Any]:
+        """The keywords of :func:`actuator` (delays in s)."""
+
+        def s(ms):
+            return None if ms is None else tuple(1e-3 * v for v in ms)
+
+        return {
+            **self.ride(),
+            "delays": s(self.delays_ms),
+            "pade_delays": s(self.pade_delays_ms),
+            "bandwidths": self.bandwidths_hz,
+        }
+
+
 def actuator(
     road: str = "A",
     duration: float = 10.0,
@@ -904,6 +1079,36 @@ def _sweep_result(cls, res: dict, rd: S.Ride, pp: PassengerParameters, command: 
     return cls.from_dict(io.params_dict(flat))
 
 
+@dataclasses.dataclass(frozen=True)
+class BackrestOptions(S.RideOptions):
+    """``study backrest``'s ride and angles; :meth:`keywords` are those of :func:`backrest`.
+
+    Examples
+    --------
+    >>> BackrestOptions(angles_deg="0,50")
+    Traceback (most recent call last):
+    ...
+    ridecomfort_mj.errors.ParameterError: --angles must be >= -10 deg and <= 45 deg each, got 50
+    """
+
+    angles_deg: tuple[float, ...] = setting(
+        (0.0, 10.0, 20.0, 30.0),
+        flag="--angles",
+        metavar="ANGLES",
+        unit="deg",
+        doc="comma-separated backrest angles",
+    )
+
+    parsers: ClassVar[dict[str, Callable[[str, str], Any]]] = {
+        **S.RideOptions.parsers,
+        "angles_deg": _numbers(lo=-10.0, hi=45.0, unit="deg"),
+    }
+
+    def keywords(self) -> dict[str, Any]:
+        """The keywords of :func:`backrest`."""
+        return {**self.ride(), "angles_deg": list(self.angles_deg)}
+
+
 def backrest(
     road: str = "A",
     duration: float = 10.0,
@@ -950,6 +1155,31 @@ def backrest(
         execution=execution or S.Execution(),
     )
     return _sweep_result(BackrestResult, res, rd, pp, "study backrest")
+
+
+@dataclasses.dataclass(frozen=True)
+class LimitsOptions(S.RideOptions):
+    """``study limits``'s ride and force limits; :meth:`keywords` are those of
+    :func:`limits` (no limit first, then these).
+
+    Examples
+    --------
+    >>> LimitsOptions(limits_n="20,5").keywords()["limits_n"]
+    [None, 20.0, 5.0]
+    """
+
+    limits_n: tuple[float, ...] = setting(
+        (50.0, 20.0, 10.0, 5.0), flag="--limits-n", unit="N", doc="comma-separated force limits"
+    )
+
+    parsers: ClassVar[dict[str, Callable[[str, str], Any]]] = {
+        **S.RideOptions.parsers,
+        "limits_n": _numbers(lo=0.0, lo_open=True, unit="N"),
+    }
+
+    def keywords(self) -> dict[str, Any]:
+        """The keywords of :func:`limits`."""
+        return {**self.ride(), "limits_n": [None, *self.limits_n]}
 
 
 def limits(
@@ -1001,12 +1231,17 @@ def limits(
 
 
 __all__ = [
+    "ActuatorOptions",
     "ActuatorResult",
+    "BackrestOptions",
     "BackrestResult",
+    "ControlOptions",
     "ControlResult",
+    "LimitsOptions",
     "LimitsResult",
     "actuator",
     "backrest",
+    "comfort_weights_text",
     "contact_lines",
     "control",
     "control_text",

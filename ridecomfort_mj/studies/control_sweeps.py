@@ -9,6 +9,10 @@ recommended design). The result writes ``<name>.json`` (rows, failed runs, prove
 ``<name>.csv`` (:func:`table_csv`) and ``<name>_pareto.png``
 (:func:`ridecomfort_mj.plotting.sweeps.pareto_figure`).
 
+The options of each sweep as its command gives them: :class:`RSweepOptions`,
+:class:`PreloadSweepOptions`, :class:`ComfortSweepOptions` (:data:`OPTIONS`; their
+``keywords()`` are those of :func:`run`).
+
 Every row is the record of one point (:func:`ridecomfort_mj.studies.control.sweep_point`,
 ``record="full"``); its keys name their units (``arc_reduction_pct`` [%],
 ``peak_power_w`` [W], ``peak_force_n`` [N], ``delay_crossover_s`` [s], ...).
@@ -17,20 +21,23 @@ Every row is the record of one point (:func:`ridecomfort_mj.studies.control.swee
 from __future__ import annotations
 
 import csv
+import functools
 import io as _io
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, ClassVar
 
 from ridecomfort_mj import io
+from ridecomfort_mj import road as road_mod
 from ridecomfort_mj.errors import ParameterError
 from ridecomfort_mj.io import atomic_write_bytes
 from ridecomfort_mj.passenger.parameters import PassengerParameters, preset_name
 from ridecomfort_mj.plotting import sweeps as plots
 from ridecomfort_mj.progress import ProgressCallback
 from ridecomfort_mj.results import Result, value
+from ridecomfort_mj.settings import setting
 from ridecomfort_mj.studies import control as S
 
 #: The sweeps: name -> (its function in studies.control, the swept row key, the legend's
@@ -300,6 +307,133 @@ def _check_values(name: str, values: Sequence[float]) -> list[float]:
     return vals
 
 
+Parsers = dict[str, Callable[[str, str], Any]]
+
+
+@dataclass(frozen=True)
+class SweepOptions(S.RideOptions):
+    """A sweep's ride and observer as its command's options give them (each field is the
+    option of its name); the subclasses add the swept values (:attr:`values`)."""
+
+    #: The sweep (a name of :data:`KINDS`) and its swept field.
+    name: ClassVar[str] = ""
+    swept: ClassVar[str] = ""
+
+    road: str = setting("B", doc="ISO 8608 class A..H or 'bump'")
+    crossover: bool = setting(
+        True,
+        flag="--no-crossover",
+        doc="skip the delay-crossover search (several runs per point)",
+    )
+
+    @property
+    def values(self) -> tuple[float, ...]:
+        """The swept values."""
+        return getattr(self, self.swept)
+
+    def keywords(self) -> dict[str, Any]:
+        """The keywords of :func:`run` (name and values among them)."""
+        ride = {k: v for k, v in self.ride().items() if k != "road"}
+        roads = self._roads()
+        return dict(
+            name=self.name, values=self.values, roads=roads, **ride, crossover=self.crossover
+        )
+
+    def _roads(self) -> list[str]:
+        return [self.road]
+
+
+def _numbers(**rule) -> Callable[[str, str], tuple[float, ...]]:
+    return functools.partial(S.number_list, **rule)
+
+
+def _roads(text: str, flag: str) -> tuple[str, ...]:
+    return road_mod.road_names(text, what=flag)
+
+
+@dataclass(frozen=True)
+class RSweepOptions(SweepOptions):
+    """``study sweep-r``: control weights R x roads.
+
+    Examples
+    --------
+    >>> o = RSweepOptions(roads="b,bump", R_values="1e-5,1e-4")
+    >>> o.keywords()["roads"], o.values
+    (['B', 'bump'], (1e-05, 0.0001))
+    """
+
+    name: ClassVar[str] = "sweep_r"
+    swept: ClassVar[str] = "R_values"
+
+    road: str = setting("A", flag="", doc="the road the car rides: the first of --roads")
+    roads: tuple[str, ...] = setting(
+        ("A", "B", "C", "bump"), doc="comma-separated roads (A..H, bump)"
+    )
+    R_values: tuple[float, ...] = setting(
+        (1e-6, 3e-6, 1e-5, 3e-5, 1e-4, 3e-4, 1e-3, 3e-3, 1e-2),
+        unit="1/N^2",
+        doc="comma-separated R",
+    )
+
+    parsers: ClassVar[Parsers] = {
+        **S.RideOptions.parsers,
+        "roads": _roads,
+        "R_values": _numbers(lo=0.0, lo_open=True, unit="1/N^2"),
+    }
+
+    def __post_init__(self) -> None:
+        S.parse_texts(self, self.parsers)
+        object.__setattr__(self, "road", self.roads[0])
+        super().__post_init__()
+
+    def _roads(self) -> list[str]:
+        return list(self.roads)
+
+
+@dataclass(frozen=True)
+class PreloadSweepOptions(SweepOptions):
+    """``study sweep-preload``: the backrest's minimum preload (it changes q0)."""
+
+    name: ClassVar[str] = "sweep_preload"
+    swept: ClassVar[str] = "preloads_n"
+
+    preloads_n: tuple[float, ...] = setting(
+        (5.0, 20.0, 50.0, 100.0), unit="N", doc="comma-separated preloads"
+    )
+
+    parsers: ClassVar[Parsers] = {
+        **S.RideOptions.parsers,
+        "preloads_n": _numbers(lo=0.0, lo_open=True, unit="N"),
+    }
+
+
+@dataclass(frozen=True)
+class ComfortSweepOptions(SweepOptions):
+    """``study sweep-comfort``: the comfort-aware design's front over the weight rho."""
+
+    name: ClassVar[str] = "sweep_comfort"
+    swept: ClassVar[str] = "rhos"
+
+    rhos: tuple[float, ...] = setting(
+        (0.0, 0.03, 0.1, 0.2, 0.3, 0.5, 1.0, 2.0, 3.0),
+        unit="s^4/m^2",
+        doc="comma-separated comfort weights rho on every channel (0 = ARC design)",
+    )
+
+    parsers: ClassVar[Parsers] = {
+        **S.RideOptions.parsers,
+        "rhos": _numbers(lo=0.0, unit="s^4/m^2"),
+    }
+
+
+#: Command -> the options of its sweep.
+OPTIONS: dict[str, type[SweepOptions]] = {
+    "sweep-r": RSweepOptions,
+    "sweep-preload": PreloadSweepOptions,
+    "sweep-comfort": ComfortSweepOptions,
+}
+
+
 def run(
     name: str,
     values: Sequence[float],
@@ -404,8 +538,13 @@ def run(
 
 __all__ = [
     "COLUMNS",
+    "OPTIONS",
+    "ComfortSweepOptions",
     "ComfortSweepResult",
     "ControlSweepResult",
+    "PreloadSweepOptions",
+    "RSweepOptions",
+    "SweepOptions",
     "row_line",
     "run",
     "table_csv",

@@ -27,6 +27,7 @@ and docs/control.md ("Control at equal effort").
 from __future__ import annotations
 
 import csv
+import functools
 import io as _io
 import math
 from collections.abc import Sequence
@@ -1079,4 +1080,78 @@ class EffortOptions:
             speed=speed,
             delay=1e-3 * self.delay_ms,
             robustness_roads=road_mod.road_names(self.robustness_roads, what="--robustness-roads"),
+        )
+
+
+def _names(text: str, flag: str) -> tuple[str, ...]:
+    return tuple(n.strip() for n in text.split(",") if n.strip())
+
+
+@dataclass(frozen=True)
+class SweepEffortOptions:
+    """``study sweep-effort``'s presets, R grid, reference ride and delay scan, as its
+    options give them (each field is the option of its name; a text field is read as a
+    comma list). :meth:`keywords` are those of :func:`sweep_effort` (without the budget).
+
+    Examples
+    --------
+    >>> SweepEffortOptions(passenger="a, b", R_values="1e-4").keywords()["presets"]
+    ('a', 'b')
+    >>> SweepEffortOptions(max_delay_ms=0.0)  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    ridecomfort_mj.errors.ParameterError: --max-delay-ms must be a finite number > 0 ms and ...
+    """
+
+    passenger: tuple[str, ...] = setting(
+        tuple(dict.fromkeys((psg.DEFAULT_PRESET, psg.LEGACY_PRESET))),
+        metavar="PRESET[,PRESET...]",
+        doc="comma-separated passenger presets (docs/passenger.md, 'Presets')",
+    )
+    R_values: tuple[float, ...] = setting(
+        DEFAULT_SWEEP_R, unit="1/N^2", doc="comma-separated control weights R"
+    )
+    duration: float = setting(
+        10.0, unit="s", lo=0.0, lo_open=True, hi=1e4, doc="reference road duration"
+    )
+    speed: float = setting(S.SPEED, unit="m/s", lo=0.0, lo_open=True, hi=1e3, doc="car speed")
+    max_delay_ms: float = setting(
+        100.0,
+        unit="ms",
+        lo=0.0,
+        lo_open=True,
+        hi=500.0,
+        doc="end of the delay scan for each design's destabilising delay (longer scans cost "
+        "seconds per design)",
+    )
+    choose: bool = setting(
+        False,
+        doc="also pick R from the budget per preset (bisection; robustness runs on A-C, bump)",
+    )
+    observer: str = setting(
+        "spec",
+        choices=ctl.OBSERVERS,
+        doc="spec: the three seat displacement sensors, disturbances as noise (Eq. 88-89); "
+        "seat-track-input: an extension that also measures the seat-track motion "
+        "(accelerometer + rate gyro)",
+    )
+
+    #: Field -> ``parse(text, flag)`` of its value given as text.
+    parsers: ClassVar[dict] = {
+        "passenger": _names,
+        "R_values": functools.partial(S.number_list, lo=0.0, lo_open=True, unit="1/N^2"),
+    }
+
+    def __post_init__(self) -> None:
+        S.parse_texts(self, self.parsers)
+        check_settings(self, flags=True)
+
+    def keywords(self) -> dict[str, Any]:
+        """The keywords of :func:`sweep_effort` (the scan's end in s)."""
+        return dict(
+            presets=self.passenger,
+            R_values=self.R_values,
+            max_delay=1e-3 * self.max_delay_ms,
+            choose=self.choose,
+            observer=self.observer,
         )
