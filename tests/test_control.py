@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 
 import numpy as np
 import pytest
@@ -364,6 +365,67 @@ def test_study_group_discovers_control_studies():
     assert args.func.__name__ == "run_control" and args.road == "A" and args.duration == 10.0
     for name in ("actuator", "backrest", "limits"):
         assert parser.parse_args(["study", name, "--out", "x"]).func.__name__ == f"run_{name}"
+
+
+def _listed(v):
+    return list(v) if isinstance(v, (list, tuple)) else v
+
+
+@pytest.mark.parametrize(
+    "options, function, differ",
+    [
+        ("control_results.ControlOptions", "control_results.control", ()),
+        ("control_results.ActuatorOptions", "control_results.actuator", ()),
+        ("control_results.BackrestOptions", "control_results.backrest", ()),
+        ("control_results.LimitsOptions", "control_results.limits", ()),
+        # the command sweeps R on four roads; the function's default is the one road B
+        ("control_sweeps.RSweepOptions", "control_sweeps.run", ("roads",)),
+        ("control_sweeps.ComfortSweepOptions", "control_sweeps.run", ()),
+        ("effort.SweepEffortOptions", "effort.sweep_effort", ()),
+    ],
+)
+def test_a_command_and_its_study_function_have_the_same_defaults(options, function, differ):
+    """Issue 20: a study's options are library settings whose ``keywords()`` call the study
+    function; unset, they give what the function gives without them (SI units: the
+    options' ms become the function's s), so the command line and the Python API agree."""
+    import importlib
+    import inspect
+
+    def get(dotted):
+        module, name = dotted.split(".")
+        return getattr(importlib.import_module(f"ridecomfort_mj.studies.{module}"), name)
+
+    keywords = get(options)().keywords()
+    signature = inspect.signature(get(function)).parameters
+    compared = [k for k in keywords if signature[k].default is not inspect.Parameter.empty]
+    assert len(compared) >= 4, compared
+    for k in compared:
+        same = _listed(keywords[k]) == _listed(signature[k].default)
+        assert same != (k in differ), (k, keywords[k], signature[k].default)
+
+
+def test_study_options_parse_text_and_name_the_option():
+    """The comma lists and the comfort weights as the command line gives them: the values
+    they stand for, or one ParameterError naming the option and what it allows."""
+    from ridecomfort_mj.errors import ParameterError
+    from ridecomfort_mj.studies import control_results as C
+    from ridecomfort_mj.studies import control_sweeps as CS
+
+    assert C.ActuatorOptions(pade_delays_ms="10, 20").keywords()["pade_delays"] == (0.01, 0.02)
+    assert C.LimitsOptions(limits_n="5").keywords()["limits_n"] == [None, 5.0]
+    assert CS.RSweepOptions(roads="bump,a").keywords()["roads"] == ["bump", "A"]
+    weights = C.ControlOptions(design="comfort", comfort_weights="seat_x=2,head_z=0")
+    assert weights.keywords()["comfort_weights"] == {"seat_x": 2.0, "head_z": 0.0}
+    for make, match in [
+        (lambda: C.ActuatorOptions(bandwidths_hz="5,0"), "--bandwidths-hz must be > 0 Hz each"),
+        (lambda: C.BackrestOptions(angles_deg=""), "--angles must be comma-separated numbers"),
+        (lambda: CS.ComfortSweepOptions(rhos="1,nan"), "--rhos must be >= 0 s^4/m^2 each"),
+        (lambda: C.ControlOptions(comfort_weights="seat_z=1"), "needs --design comfort"),
+        (lambda: C.ControlOptions(road="Q"), "--road must be one of A, B, C"),
+        (lambda: C.ControlOptions(seed="x"), "--seed must be an integer, got 'x'"),
+    ]:
+        with pytest.raises(ParameterError, match=re.escape(match)):
+            make()
 
 
 def test_cli_study_control_short_run(tmp_path, capsys):
