@@ -37,19 +37,21 @@ def register_study(sub) -> None:
     opt.add_settings(p, C.ControlOptions)
     opt.add_plots_argument(p)
     opt.add_effort_arguments(p)
-    p.set_defaults(func=run_control)
-    parsers = [p]
+    _add_common(p, run_control)
+    runs = {"actuator": run_actuator, "backrest": run_backrest, "limits": run_limits}
     for name, (cls, what) in SWEEPS.items():
-        parsers.append(p := sub.add_parser(name, help=what))
+        p = sub.add_parser(name, help=what)
         opt.add_settings(p, cls)
         opt.add_executor_options(p)
-        p.set_defaults(
-            func={"actuator": run_actuator, "backrest": run_backrest}.get(name, run_limits)
-        )
-    for p in parsers:
-        opt.add_param_options(p)
-        opt.add_passenger_argument(p)
-        p.add_argument("--out", type=Path, required=True, metavar="DIR", help="output directory")
+        _add_common(p, runs[name])
+
+
+def _add_common(p, func) -> None:
+    """The parameter-file and passenger options, ``--out`` and the command's function."""
+    opt.add_param_options(p)
+    opt.add_passenger_argument(p)
+    p.add_argument("--out", type=Path, required=True, metavar="DIR", help="output directory")
+    p.set_defaults(func=func)
 
 
 def _parameters(args) -> dict:
