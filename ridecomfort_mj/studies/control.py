@@ -158,6 +158,12 @@ def number_list(
     return values
 
 
+def numbers(**rule) -> Callable[[str, str], tuple[float, ...]]:
+    """The ``parse(text, flag)`` of a comma list whose numbers keep `rule` (the keywords of
+    :func:`number_list`: lo, hi, lo_open, unit)."""
+    return functools.partial(number_list, **rule)
+
+
 def parse_texts(obj: Any, parsers: Mapping[str, Callable[[str, str], Any]]) -> None:
     """Set each field of frozen dataclass `obj` named in `parsers` whose value is text (as a
     command line gives it) to ``parse(text, flag)``: the value it stands for, or a

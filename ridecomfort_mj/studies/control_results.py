@@ -23,7 +23,6 @@ Every result has ``to_json()`` / ``from_json()`` (the files' established keys),
 from __future__ import annotations
 
 import dataclasses
-import functools
 import math
 from collections.abc import Callable, Sequence
 from pathlib import Path
@@ -864,10 +863,6 @@ class ActuatorResult(Result):
         return "\n".join(lines)
 
 
-def _numbers(**rule) -> Callable[[str, str], tuple[float, ...]]:
-    return functools.partial(S.number_list, **rule)
-
-
 @dataclasses.dataclass(frozen=True)
 class ActuatorOptions(S.RideOptions):
     """``study actuator``'s ride and sweeps, as its options give them (None: the module's
@@ -893,9 +888,9 @@ class ActuatorOptions(S.RideOptions):
 
     parsers: ClassVar[dict[str, Callable[[str, str], Any]]] = {
         **S.RideOptions.parsers,
-        "delays_ms": _numbers(lo=0.0, unit="ms"),
-        "pade_delays_ms": _numbers(lo=0.0, unit="ms"),
-        "bandwidths_hz": _numbers(lo=0.0, lo_open=True, unit="Hz"),
+        "delays_ms": S.numbers(lo=0.0, unit="ms"),
+        "pade_delays_ms": S.numbers(lo=0.0, unit="ms"),
+        "bandwidths_hz": S.numbers(lo=0.0, lo_open=True, unit="Hz"),
     }
 
     def keywords(self) -> dict[str, Any]:
@@ -1101,7 +1096,7 @@ class BackrestOptions(S.RideOptions):
 
     parsers: ClassVar[dict[str, Callable[[str, str], Any]]] = {
         **S.RideOptions.parsers,
-        "angles_deg": _numbers(lo=-10.0, hi=45.0, unit="deg"),
+        "angles_deg": S.numbers(lo=-10.0, hi=45.0, unit="deg"),
     }
 
     def keywords(self) -> dict[str, Any]:
@@ -1174,7 +1169,7 @@ class LimitsOptions(S.RideOptions):
 
     parsers: ClassVar[dict[str, Callable[[str, str], Any]]] = {
         **S.RideOptions.parsers,
-        "limits_n": _numbers(lo=0.0, lo_open=True, unit="N"),
+        "limits_n": S.numbers(lo=0.0, lo_open=True, unit="N"),
     }
 
     def keywords(self) -> dict[str, Any]:

@@ -21,7 +21,6 @@ Every row is the record of one point (:func:`ridecomfort_mj.studies.control.swee
 from __future__ import annotations
 
 import csv
-import functools
 import io as _io
 import math
 from collections.abc import Callable, Sequence
@@ -343,10 +342,6 @@ class SweepOptions(S.RideOptions):
         return [self.road]
 
 
-def _numbers(**rule) -> Callable[[str, str], tuple[float, ...]]:
-    return functools.partial(S.number_list, **rule)
-
-
 def _roads(text: str, flag: str) -> tuple[str, ...]:
     return road_mod.road_names(text, what=flag)
 
@@ -378,7 +373,7 @@ class RSweepOptions(SweepOptions):
     parsers: ClassVar[Parsers] = {
         **S.RideOptions.parsers,
         "roads": _roads,
-        "R_values": _numbers(lo=0.0, lo_open=True, unit="1/N^2"),
+        "R_values": S.numbers(lo=0.0, lo_open=True, unit="1/N^2"),
     }
 
     def __post_init__(self) -> None:
@@ -403,7 +398,7 @@ class PreloadSweepOptions(SweepOptions):
 
     parsers: ClassVar[Parsers] = {
         **S.RideOptions.parsers,
-        "preloads_n": _numbers(lo=0.0, lo_open=True, unit="N"),
+        "preloads_n": S.numbers(lo=0.0, lo_open=True, unit="N"),
     }
 
 
@@ -422,7 +417,7 @@ class ComfortSweepOptions(SweepOptions):
 
     parsers: ClassVar[Parsers] = {
         **S.RideOptions.parsers,
-        "rhos": _numbers(lo=0.0, unit="s^4/m^2"),
+        "rhos": S.numbers(lo=0.0, unit="s^4/m^2"),
     }
 
 

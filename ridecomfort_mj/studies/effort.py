@@ -27,7 +27,6 @@ and docs/control.md ("Control at equal effort").
 from __future__ import annotations
 
 import csv
-import functools
 import io as _io
 import math
 from collections.abc import Sequence
@@ -1139,7 +1138,7 @@ class SweepEffortOptions:
     #: Field -> ``parse(text, flag)`` of its value given as text.
     parsers: ClassVar[dict] = {
         "passenger": _names,
-        "R_values": functools.partial(S.number_list, lo=0.0, lo_open=True, unit="1/N^2"),
+        "R_values": S.numbers(lo=0.0, lo_open=True, unit="1/N^2"),
     }
 
     def __post_init__(self) -> None:
