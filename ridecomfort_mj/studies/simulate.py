@@ -35,10 +35,17 @@ from ridecomfort_mj.errors import ParameterError
 from ridecomfort_mj.io import atomic_write_bytes, export, versions
 from ridecomfort_mj.io.atomic import json_default
 from ridecomfort_mj.metrics import locations, passenger_response, record_evaluation
-from ridecomfort_mj.parameter_files import copy_parameter_files, parameter_record
+from ridecomfort_mj.parameter_files import (
+    ParameterChoice,
+    copy_parameter_files,
+    parameter_record,
+)
+from ridecomfort_mj.passenger.model import neck_setting
 from ridecomfort_mj.plotting import simulate as plots
 from ridecomfort_mj.progress import ProgressCallback
 from ridecomfort_mj.results import Result, side, value
+from ridecomfort_mj.settings import check as check_settings
+from ridecomfort_mj.settings import setting
 
 #: Largest speed [m/s]. assumed: 100 m/s = 360 km/h, above any road car; the ISO 8608
 #: roads and the Dugoff tyres describe road driving, and a faster run only builds a road
@@ -133,29 +140,74 @@ def check_memory(cfg) -> None:
 
 @dataclasses.dataclass(frozen=True)
 class SimulateConfig:
-    """What one ``simulate`` run drives (the command's options, checked by the command).
+    """What one ``simulate`` run drives; :func:`run` checks it.
 
-    ``road``: ISO 8608 class A-H, ``bump``, ``flat`` or a CSV file; ``speed`` [m/s];
-    ``duration`` [s]; ``steer_step_deg`` [deg] at ``steer_step_time`` [s]; ``seat``: the
-    seat track rated (fl, fr, rl, rr); ``mode``: one of :data:`MODES`; ``export``: extra
-    signal files (csv, parquet, mat); ``plots``: the names of the plots go into the JSON;
-    ``arguments``: the command's arguments, recorded as they are; ``parameter_files``: the
-    parameter files by kind (copied into the result folder)."""
+    Each field with a setting is the ``simulate`` option of its name (its doc, unit and
+    range: :func:`ridecomfort_mj.settings.describe`). ``vehicle``, ``seat_params``,
+    ``passenger``: the parameters (Table 13; Tables 5 and 9; the passenger of the scene and
+    one-way modes), from a :class:`~ridecomfort_mj.parameter_files.ParameterChoice` with
+    :meth:`with_parameters`; ``parameter_files``: the parameter files by kind (copied into
+    the result folder); ``arguments``: the command's arguments, recorded as they are.
 
-    road: str = "A"
-    road_coherence: str = "independent"
-    speed: float = 25.0
-    duration: float = 10.0
-    seed: int = 0
-    steer_step_deg: float = 0.0
-    steer_step_time: float = 1.0
-    speed_hold: bool = False
-    seat: str = "rr"
-    mode: str = "scene"
-    export: tuple[str, ...] = ()
-    strict: bool = False
-    neck_deflection: str = "interface"
-    plots: bool = True
+    Examples
+    --------
+    >>> from ridecomfort_mj.settings import check
+    >>> check(SimulateConfig(speed=150.0))  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    ridecomfort_mj.errors.ParameterError: speed must be a finite number >= 0 m/s and <= 100 ...
+    """
+
+    road: str = setting(
+        "A",
+        metavar="A..H|bump|flat|FILE.csv",
+        doc="ISO 8608 class A-H, 'bump', 'flat' or a CSV 'x, z_left, z_right' [m]",
+    )
+    road_coherence: str = setting(
+        "independent",
+        choices=("independent", "isotropic"),
+        doc="left/right tracks of an ISO 8608 road: independent (as the spec) or coherent "
+        "by the isotropic-surface model (Kamash & Robson 1978; road.isotropic_coherence)",
+    )
+    speed: float = setting(25.0, unit="m/s", lo=0.0, hi=SPEED_MAX, doc="initial speed")
+    duration: float = setting(10.0, unit="s", lo=DURATION_MIN, doc="simulated time")
+    seed: int = setting(0, lo=0, doc="random-road seed")
+    steer_step_deg: float = setting(
+        0.0,
+        unit="deg",
+        lo=-STEER_MAX_DEG,
+        hi=STEER_MAX_DEG,
+        metavar="DEG",
+        doc="front steer step applied at --steer-step-time",
+    )
+    steer_step_time: float = setting(
+        1.0, unit="s", lo=0.0, metavar="S", doc="time of the steer step (Sec. 3.13)"
+    )
+    speed_hold: bool = setting(
+        False, doc="hold the initial speed with a PI controller on the wheel torques"
+    )
+    seat: str = setting(
+        "rr",
+        doc="seat track to report (and, in the scene and one-way modes, where the passenger "
+        "sits): " + ", ".join(vehicle.SEATS),
+    )
+    mode: str = setting(
+        "scene",
+        choices=MODES,
+        doc="scene: car + seat + passenger in one model, two-way coupled; one-way: the car "
+        "alone, its seat motion then drives the passenger-only model (the dissertation's "
+        "way); car: the car alone",
+    )
+    export: tuple[str, ...] = setting(
+        (),
+        append=True,
+        choices=("csv", "parquet", "mat"),
+        doc="also write signals.csv / signals.parquet (units in the column names) or "
+        "signals.mat (signals and the linear model A, B, C, D, K, L); repeat for several",
+    )
+    strict: bool = setting(False, doc="fail (exit 1, nothing written) on a plausibility warning")
+    neck_deflection: str = neck_setting()
+    plots: bool = setting(True, flag="--no-plots", old="--no-plot", doc="skip the PNG plots")
     vehicle: vehicle.VehicleParameters = dataclasses.field(
         default_factory=vehicle.VehicleParameters
     )
@@ -163,6 +215,31 @@ class SimulateConfig:
     passenger: Any = None  # PassengerParameters (scene, one-way)
     parameter_files: Mapping[str, Any] = dataclasses.field(default_factory=dict)
     arguments: Mapping[str, Any] = dataclasses.field(default_factory=dict)
+
+    def with_parameters(self, choice: ParameterChoice) -> SimulateConfig:
+        """This run with the vehicle, seat and passenger `choice` names (files or presets;
+        no passenger in the car mode) and its parameter files recorded.
+
+        Parameters
+        ----------
+        choice : ParameterChoice
+
+        Returns
+        -------
+        SimulateConfig
+
+        Raises
+        ------
+        ParameterError
+            A missing or bad parameter file, an unknown preset.
+        """
+        return dataclasses.replace(
+            self,
+            vehicle=choice.vehicle_parameters(),
+            seat_params=choice.seat(),
+            passenger=None if self.mode == "car" else choice.passenger_parameters(),
+            parameter_files=choice.sources(),
+        )
 
     def __post_init__(self):
         if self.mode not in MODES:
@@ -604,8 +681,10 @@ def run(
     Raises
     ------
     ParameterError
-        A bad road / coherence pair; with ``cfg.strict``, a plausibility warning.
+        A setting out of range, a bad road / coherence pair; with ``cfg.strict``, a
+        plausibility warning.
     """
+    check_settings(cfg)
     params = cfg.vehicle
     length = vehicle.required_road_length(cfg.speed, cfg.duration, params)
     road_kw = {}
