@@ -640,7 +640,7 @@ def test_camera_turns_with_heading(gl, car_dir):
         (["--width", "0"], "--width must be a positive number of pixels"),
         (["--height", "-4"], "--height must be a positive number of pixels"),
         (["--width", "161"], "--width must be even"),
-        (["--fps", "0"], "--fps must be a positive number"),
+        (["--fps", "0"], "--fps must be a finite number > 0"),
         (["--magnify", "-1"], "--magnify must be a positive number or 'auto'"),
         (["--magnify", "lots"], "--magnify must be a positive number or 'auto', got 'lots'"),
         (["--view", "car"], "is a 'passenger' run; the 'car' view needs a car or scene run"),

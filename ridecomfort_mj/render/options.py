@@ -4,18 +4,23 @@
 or ``"auto"``, comma-separated labels, a frame count or ``"auto"``), checks them against
 what the video can be (H.264 yuv420p: even sizes up to 4096 px) and calls
 :func:`ridecomfort_mj.render.video.render_runs`. Every refusal is a ParameterError naming
-the option and what is allowed.
+the option and what is allowed. :class:`RenderOptions` declares those options (each
+field the ``render`` option of its name) and renders with them.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Sequence
 from pathlib import Path
 
 from ridecomfort_mj.errors import ParameterError
 from ridecomfort_mj.progress import ProgressCallback
-from ridecomfort_mj.render.video import VideoInfo, render_runs
+from ridecomfort_mj.render.cameras import AUTO_MAGNIFY_DISPLACEMENT, AUTO_MAGNIFY_MAX
+from ridecomfort_mj.render.video import VIEWS, VideoInfo, render_runs
+from ridecomfort_mj.settings import check as check_settings
+from ridecomfort_mj.settings import setting
 
 #: Largest frame side [px] (assumed: 4K UHD width, what common H.264 players decode).
 MAX_SIDE = 4096
@@ -72,6 +77,87 @@ def check_size(name: str, v: int) -> int:
     return v
 
 
+@dataclasses.dataclass(frozen=True)
+class RenderOptions:
+    """How :func:`render_dirs` renders saved runs: the keywords of :func:`render_dirs`,
+    each field the ``render`` option of its name (its doc: its setting), as text where the
+    command line gives text (a factor or ``"auto"``, comma-separated labels).
+
+    Examples
+    --------
+    >>> RenderOptions(fps=0.0).render(["run"])  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    ridecomfort_mj.errors.ParameterError: --fps must be a finite number > 0, got 0.0
+    """
+
+    view: str | None = setting(
+        None,
+        choices=tuple(sorted(VIEWS)),
+        doc="passenger (side view, magnified) or car (following camera); default: car for "
+        "car runs (simulate --mode car), passenger otherwise",
+    )
+    magnify: float | str = setting(
+        "auto",
+        metavar="K|auto",
+        doc="magnification k of the passenger's motion about its equilibrium; 'auto': the "
+        f"largest of 1, 2, 5, 10, ... up to {AUTO_MAGNIFY_MAX:g} that keeps every body within "
+        f"{AUTO_MAGNIFY_DISPLACEMENT:g} m of its equilibrium place, the same for all panels. "
+        "The car view is not magnified",
+    )
+    fps: float = setting(30.0, lo=0.0, lo_open=True, doc="frames per second")
+    width: int = setting(640, unit="px", doc="panel width (even)")
+    height: int = setting(480, unit="px", doc="panel height (even)")
+    labels: str | None = setting(
+        None,
+        metavar="A,B",
+        doc="comma-separated panel labels (default: each run's meta.label or directory name)",
+    )
+    camera: str | None = setting(
+        None, metavar="NAME", doc="use this model camera instead of the view's free camera"
+    )
+    overlay: bool = setting(
+        False,
+        doc="two passenger runs: add a panel with the second run solid and the first as a "
+        "translucent blue ghost over it",
+    )
+    difference_gain: float | str | None = setting(
+        None,
+        metavar="G|auto",
+        doc="two passenger runs: draw the second run's difference from the first magnified "
+        "by G (written on the panel); 'auto': the largest of 1, 2, 5, ... up to 20 that "
+        "moves a body by at most 0.05 m. Default: as recorded",
+    )
+    subframes: int | str = setting(
+        "auto",
+        metavar="N|auto",
+        doc="car view: renders averaged into each frame (motion blur); 'auto': 1 while the "
+        "wheels turn less than 0.45 revolution a frame, more above",
+    )
+    shadows: bool = setting(False, doc="render shadows (slower)")
+
+    def render(
+        self,
+        run_dirs: Sequence[str | Path],
+        out: str | Path | None = None,
+        progress: ProgressCallback | None = None,
+    ) -> VideoInfo:
+        """:func:`render_dirs` of `run_dirs` into `out` with these options.
+
+        Parameters
+        ----------
+        run_dirs : sequence of path
+        out : path, optional
+        progress : callable, optional
+
+        Returns
+        -------
+        VideoInfo
+        """
+        kw = {f.name: getattr(self, f.name) for f in dataclasses.fields(self)}
+        return render_dirs(run_dirs, out, **kw, progress=progress)
+
+
 def render_dirs(
     run_dirs: Sequence[str | Path],
     out: str | Path | None = None,
@@ -118,10 +204,9 @@ def render_dirs(
     RenderUnavailable
         No off-screen GL or no ffmpeg.
     """
+    check_settings(RenderOptions(fps=fps), flags=True)
     check_size("width", width)
     check_size("height", height)
-    if not (math.isfinite(fps) and fps > 0):
-        raise ParameterError(f"--fps must be a positive number, got {fps}")
     magnify = parse_factor(magnify)
     if difference_gain is not None:
         difference_gain = parse_factor(difference_gain, "--difference-gain")
@@ -153,4 +238,4 @@ def render_dirs(
     )
 
 
-__all__ = ["check_size", "parse_factor", "parse_subframes", "render_dirs"]
+__all__ = ["RenderOptions", "check_size", "parse_factor", "parse_subframes", "render_dirs"]
