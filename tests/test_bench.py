@@ -73,7 +73,7 @@ def test_ratio_is_best_over_best_and_spread_is_of_per_round_ratios(monkeypatch):
 def test_bench_refuses_fewer_than_five_rounds(capsys):
     assert main(["bench", "--repeat", "4", "--out", "/tmp/x"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
-    assert err[-1].startswith("ridecomfort bench: error: --repeat must be >= 5")
+    assert err[-1].startswith("ridecomfort bench: error: --repeat must be a finite number >= 5")
 
 
 def test_bench_writes_its_documented_keys(tmp_path, capsys):

@@ -45,7 +45,7 @@ def test_bad_arguments_exit_2_with_a_one_line_reason(capsys):
     assert e.value.code == 2
     assert main(["bench", "--duration", "-1", "--out", "/tmp/x"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
-    assert err[-1].startswith("ridecomfort bench: error: --duration must be > 0")
+    assert err[-1].startswith("ridecomfort bench: error: --duration must be a finite number > 0")
 
 
 def test_command_registry_matches_every_command_module():

@@ -24,15 +24,18 @@ import platform
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 import mujoco
 import numpy as np
 
-from ridecomfort_mj import control, passenger, road, scene, vehicle
+from ridecomfort_mj import control, io, passenger, road, scene, vehicle
 from ridecomfort_mj.control import closed_loop
 from ridecomfort_mj.control import native as control_native
 from ridecomfort_mj.passenger import native as etd_native
+from ridecomfort_mj.settings import setting
 from ridecomfort_mj.studies import timestep as timestep_check
+from ridecomfort_mj.studies.throughput import study_throughput
 from ridecomfort_mj.studies.transmissibility import RoughRide, rough_ride_input
 from ridecomfort_mj.timing import best_of
 
@@ -76,6 +79,33 @@ SPREAD_KEYS = (
 )
 #: The bench.json schema name; bump it when a key changes meaning or disappears.
 SCHEMA = "ridecomfort-bench/2"
+
+#: Fewest rounds ``ridecomfort bench`` accepts (best of N; the ratios' spread needs several).
+MIN_REPEAT = 5
+
+
+@dataclass(frozen=True)
+class BenchOptions:
+    """What ``ridecomfort bench`` measures (each field the option of its name): :func:`run`.
+
+    Examples
+    --------
+    >>> from ridecomfort_mj.settings import check
+    >>> check(BenchOptions(repeat=4))
+    Traceback (most recent call last):
+    ...
+    ridecomfort_mj.errors.ParameterError: repeat must be a finite number >= 5, got 4
+    """
+
+    duration: float = setting(10.0, unit="s", lo=0.0, lo_open=True, doc="simulated time per run")
+    repeat: int = setting(
+        MIN_REPEAT, lo=MIN_REPEAT, doc="interleaved rounds per figure (the best is kept)"
+    )
+    throughput: bool = setting(
+        True,
+        flag="--no-throughput",
+        doc="skip the study-throughput part (1 vs all workers, ~2 min)",
+    )
 
 
 def bare_step_seconds(
@@ -659,6 +689,125 @@ def format_table(rows: list[dict]) -> str:
             f"{r['bare_real_time_factor']:9.1f} {r['run_over_bare']:9.2f} {spread:>11s}"
         )
     return "\n".join(lines)
+
+
+def closed_loop_benchmark(duration: float = 10.0, repeat: int = 3) -> dict:
+    """Closed-loop LQG run on the nonlinear passenger (observer, actuator model, recording)
+    vs bare ``mj_step``, plus the linearize + design time; keys as
+    :func:`passenger_benchmark` (issue 5 goals: RTF >= 10, design <= 1 s)."""
+    pm = passenger.load()
+    inp = rough_ride_input(RoughRide(duration=duration))
+    design_s = best_of(lambda: control.design(pm), repeat)
+    lqg = control.design(pm)
+    plant = control.one_way_plant(pm, inp)
+    nstep = plant.n_steps
+    t_run = best_of(lambda: control.run_closed_loop(plant, lqg), repeat)
+    t_bare = bare_step_seconds(pm.model, pm.solved_equilibrium().qpos, nstep, repeat)
+    sim = nstep * pm.model.opt.timestep
+    return {
+        "model": "passenger closed-loop LQG",
+        "sim_seconds": sim,
+        "timestep_s": pm.model.opt.timestep,
+        "integrator": "RK4",
+        "nv": pm.model.nv,
+        "run_wall_s": t_run,
+        "bare_mj_step_wall_s": t_bare,
+        "real_time_factor": sim / t_run,
+        "bare_real_time_factor": sim / t_bare,
+        "run_over_bare": t_run / t_bare,
+        "linearize_and_design_s": design_s,
+    }
+
+
+def run(options: BenchOptions = BenchOptions(), echo: Callable[[str], None] | None = None) -> dict:
+    """What ``ridecomfort bench`` writes to ``bench.json`` (keys: docs/speed.md): the
+    interleaved rows of :func:`benchmark`, the closed-loop row (its own best-of, not
+    interleaved), the versions and, with ``options.throughput``, the study throughput.
+
+    Parameters
+    ----------
+    options : BenchOptions
+    echo : callable, optional
+        ``echo(line)`` for each stage begun.
+
+    Returns
+    -------
+    dict
+        JSON-ready; :func:`summary_lines` prints it.
+    """
+    say = echo or (lambda line: None)
+    result = benchmark(
+        options.duration,
+        options.repeat,
+        progress=lambda done, total, what: say(f"[{done}/{total}] {what} ..."),
+    )
+    say("measuring closed loop (its own best-of, not interleaved) ...")
+    closed = closed_loop_benchmark(options.duration, options.repeat)
+    closed.setdefault("interleaved", False)
+    closed.setdefault("build_and_equilibrium_s", None)  # not measured by that row
+    closed.setdefault("stepper", str(closed.get("integrator") or "rk4").lower())
+    closed["rtf"] = closed["real_time_factor"]
+    closed.setdefault("error_vs_reference_pct", None)
+    result["rows"].append(closed)
+    result["versions"] = io.versions()
+    if options.throughput:
+        say("measuring study throughput (weight-study runs, 1 vs all workers) ...")
+        result["throughput"] = study_throughput(duration=options.duration)
+    return result
+
+
+def summary_lines(result: dict) -> list[str]:
+    """The console summary of a :func:`run` result: the table, each stepper's error, the
+    native speed-ups, the machine and its load, the design time and the throughput.
+
+    Parameters
+    ----------
+    result : dict
+        What :func:`run` returns (or ``bench.json`` holds).
+
+    Returns
+    -------
+    list of str
+    """
+    lines = format_table(result["rows"]).splitlines()
+    for r in result["rows"]:
+        if r.get("error_vs_reference_pct") is not None:
+            lines.append(
+                f"{r['model']}: {r['stepper']} at {1e3 * r['timestep_s']:g} ms, largest error "
+                f"{r['error_vs_reference_pct']:.3f} % ({r['error_figure']}) against RK4 at "
+                f"{1e3 * r['reference_timestep_s']:g} ms"
+            )
+    for kind, x in result["native_over_python_speedup"].items():
+        lines.append(f"{kind}: native tyre callback {x:.2f}x faster than Python (whole run)")
+    for preset, x in result.get("closed_loop_native_over_python_speedup", {}).items():
+        lines.append(
+            f"closed-loop LQG, {preset} preset: native loop {x:.2f}x faster than Python (whole run)"
+        )
+    m = result["machine_before"]
+    lines.append(
+        f"machine: {m['cpu_model']}, {m['usable_cpus']} usable CPUs, load average "
+        f"{m['load_average_1_5_15_min'][0]:.2f} before, "
+        f"{result['machine_after']['load_average_1_5_15_min'][0]:.2f} after "
+        f"(real-time factors measured under that load; ratios are robust to it)"
+    )
+    design = next(
+        (r["linearize_and_design_s"] for r in result["rows"] if "linearize_and_design_s" in r),
+        None,
+    )
+    if design is not None:
+        lines.append(f"linearize + LQR/Kalman design: {design:.3f} s")
+    tp: Any = result.get("throughput")
+    if tp is not None:
+        lines.append(
+            f"study throughput: {tp['workers_1']['runs_per_min']:.1f} runs/min on 1 worker, "
+            f"{tp['workers_n']['runs_per_min']:.1f} on {tp['workers_all']} "
+            f"(parallel efficiency {100 * tp['parallel_efficiency']:.0f} %); projected 100-run "
+            f"weight study {list(tp['projected_100_runs_s'].values())[-1]:.0f} s"
+        )
+        for key in ("rollout", "scene_rollout"):
+            if key in tp:
+                lines.append(f"mujoco.rollout, {tp[key]['model']}: {tp[key]}")
+    return lines
 
 
 # the previous one-row entry points, kept for callers (each now interleaved)

@@ -35,8 +35,8 @@ from ridecomfort_mj import road as road_mod
 from ridecomfort_mj.errors import ParameterError
 from ridecomfort_mj.passenger.parameters import PassengerParameters
 from ridecomfort_mj.progress import ProgressCallback, Stages
-from ridecomfort_mj.studies import benchmark, runner
-from ridecomfort_mj.studies.transmissibility import RoughRide, rough_ride_input
+from ridecomfort_mj.studies import runner
+from ridecomfort_mj.studies.benchmark import closed_loop_benchmark  # noqa: F401  (moved there)
 
 SEAT = "rr"
 """Section 5.4: the passenger sits in the rear right seat."""
@@ -1209,32 +1209,3 @@ def linear_vs_nonlinear(
             "relative": diff / dyn if dyn else 0.0,
         }
     return res
-
-
-def closed_loop_benchmark(duration: float = 10.0, repeat: int = 3) -> dict:
-    """Closed-loop LQG run on the nonlinear passenger (observer, actuator model, recording)
-    vs bare ``mj_step``, plus the linearize + design time; keys as
-    :func:`ridecomfort_mj.studies.benchmark.passenger_benchmark` (issue 5 goals: RTF >= 10,
-    design <= 1 s)."""
-    pm = psg.load()
-    inp = rough_ride_input(RoughRide(duration=duration))
-    design_s = benchmark.best_of(lambda: ctl.design(pm), repeat)
-    lqg = ctl.design(pm)
-    plant = ctl.one_way_plant(pm, inp)
-    nstep = plant.n_steps
-    t_run = benchmark.best_of(lambda: ctl.run_closed_loop(plant, lqg), repeat)
-    t_bare = benchmark.bare_step_seconds(pm.model, pm.solved_equilibrium().qpos, nstep, repeat)
-    sim = nstep * pm.model.opt.timestep
-    return {
-        "model": "passenger closed-loop LQG",
-        "sim_seconds": sim,
-        "timestep_s": pm.model.opt.timestep,
-        "integrator": "RK4",
-        "nv": pm.model.nv,
-        "run_wall_s": t_run,
-        "bare_mj_step_wall_s": t_bare,
-        "real_time_factor": sim / t_run,
-        "bare_real_time_factor": sim / t_bare,
-        "run_over_bare": t_run / t_bare,
-        "linearize_and_design_s": design_s,
-    }
