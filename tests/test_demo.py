@@ -130,7 +130,7 @@ def test_demo_completes_without_gl_and_says_why(tmp_path, monkeypatch, capsys):
 def test_demo_bad_road_exits_2_naming_the_value_and_the_classes(tmp_path, capsys):
     assert main(["demo", "--out", str(tmp_path), "--road", "bump"]) == 2
     err = capsys.readouterr().err
-    assert "--road must be one of A, B, C, D, E, F, G, H, got 'bump'" in err
+    assert "road must be one of A, B, C, D, E, F, G, H, got 'bump'" in err
     assert not (tmp_path / "summary.json").exists()
 
 

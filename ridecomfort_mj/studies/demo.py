@@ -36,6 +36,8 @@ from ridecomfort_mj.progress import check as check_progress
 from ridecomfort_mj.render import Strip, StripPanel
 from ridecomfort_mj.results import Result, side, value
 from ridecomfort_mj.scene import SceneRun
+from ridecomfort_mj.settings import check as check_settings
+from ridecomfort_mj.settings import setting
 from ridecomfort_mj.studies.simulate import seat_surface_channels
 
 
@@ -43,16 +45,11 @@ from ridecomfort_mj.studies.simulate import seat_surface_channels
 class DemoConfig:
     """The embedded default scenario (issue 6): 10 s at 25 m/s over ISO 8608 class A.
 
+    ``road``, ``speed``, ``duration`` and ``seed`` are the ``demo`` options of their names
+    (their docs: their settings).
+
     Attributes
     ----------
-    road : str
-        ISO 8608 road class.
-    speed : float
-        Car speed [m/s] (> 0).
-    duration : float
-        Simulated time [s] (> t_start + 1 s).
-    seed : int
-        Seed of the random road.
     seat : {"fl", "fr", "rl", "rr"}
         The passenger's seat track.
     t_start : float
@@ -63,28 +60,31 @@ class DemoConfig:
     Raises
     ------
     ParameterError
-        A speed not > 0 or a duration not > t_start + 1 s.
+        A road that is no ISO 8608 class, a speed not > 0, a duration not > t_start + 1 s.
 
     Examples
     --------
+    >>> DemoConfig(road="c").road
+    'C'
     >>> DemoConfig(duration=1.5)
     Traceback (most recent call last):
     ...
     ridecomfort_mj.errors.ParameterError: duration must exceed t_start + 1 s = 2.0 s, got 1.5
     """
 
-    road: str = "A"
-    speed: float = 25.0  # m/s
-    duration: float = 10.0  # s
-    seed: int = 0
+    road: str = setting("A", metavar="A..H", doc="ISO 8608 class A-H")
+    speed: float = setting(25.0, unit="m/s", lo=0.0, lo_open=True, doc="speed")
+    duration: float = setting(10.0, unit="s", lo=0.0, lo_open=True, doc="simulated time (> 2)")
+    seed: int = setting(0, lo=0, doc="road seed")
     seat: str = "rr"
     t_start: float = 1.0  # s: metrics and ARC skip the start transient (assumed)
     passenger: str = DEFAULT_PRESET  # passenger preset (docs/passenger.md, "Presets")
 
     def __post_init__(self):
-        if not (np.isfinite(self.speed) and self.speed > 0):
-            raise ParameterError(f"speed must be > 0 m/s, got {self.speed}")
-        if not (np.isfinite(self.duration) and self.duration > self.t_start + 1.0):
+        road = road_mod.road_name(self.road, road_mod.ISO8608_CLASSES, what="road")
+        object.__setattr__(self, "road", road)
+        check_settings(self)
+        if not self.duration > self.t_start + 1.0:
             raise ParameterError(
                 f"duration must exceed t_start + 1 s = {self.t_start + 1:.1f} s, "
                 f"got {self.duration}"
@@ -504,21 +504,58 @@ def progress_parts(duration: float, fps: float, *, videos: bool) -> list[tuple[s
     return [*parts, (STAGE_OUTPUTS, COST_OUTPUTS_S)]
 
 
+def video_size(text: str) -> tuple[int, int]:
+    """(W, H) [px] of a ``WxH`` text (``--video-size``), each at least 16 px.
+
+    Examples
+    --------
+    >>> video_size("160x120")
+    (160, 120)
+    """
+    try:
+        w, h = (int(v) for v in str(text).lower().split("x"))
+    except ValueError:
+        raise ParameterError(f"--video-size must look like 480x360, got {text!r}") from None
+    if w < 16 or h < 16:
+        raise ParameterError(f"--video-size must be at least 16x16 px, got {text!r}")
+    return w, h
+
+
 @dataclass(frozen=True)
 class VideoOptions:
-    """The demo's videos: passenger panel `size` (W, H) [px] and frame rate `fps` [1/s]
-    (checked by :func:`ridecomfort_mj.render.render_runs`); the car video is 2W x 9W/8.
+    """The demo's videos (each field the ``demo`` option of its name; its doc: its setting),
+    checked by :func:`ridecomfort_mj.render.render_runs`; the car video is 2W x 9W/8.
 
     Attributes
     ----------
     size : tuple of (int, int)
-        Passenger panel width and height [px].
+        Passenger panel width and height [px] (or its ``WxH`` text, :func:`video_size`).
     fps : float
         Frame rate [1/s].
+    videos : bool
+        Render them (False: :func:`study` makes none).
+
+    Examples
+    --------
+    >>> VideoOptions(size="160x120").size
+    (160, 120)
     """
 
-    size: tuple[int, int] = (480, 640)
-    fps: float = 30.0
+    size: tuple[int, int] = setting(
+        (480, 640),
+        flag="--video-size",
+        kind=str,
+        metavar="WxH",
+        show_default=False,
+        doc="passenger panel size WxH [px] (portrait: the seated passenger is tall; default "
+        "480x640); the car video is 2W x 9W/8",
+    )
+    fps: float = setting(30.0, lo=0.0, lo_open=True, doc="video frame rate")
+    videos: bool = setting(True, flag="--no-video", doc="skip the videos")
+
+    def __post_init__(self):
+        if isinstance(self.size, str):
+            object.__setattr__(self, "size", video_size(self.size))
 
 
 def _even(n: int) -> int:
@@ -797,7 +834,7 @@ def study(
     parameter_files : dict, optional
         The parameter files by kind (vehicle, seat, passenger), copied into the result.
     video : VideoOptions, optional
-        Render the passenger and the car videos (None: no videos).
+        Render the passenger and the car videos (None or ``videos`` False: no videos).
 
     Returns
     -------
@@ -822,7 +859,7 @@ def study(
     videos: dict[str, Any] = {}
     files: list[Path] = []
     note, work = "", None
-    if video is not None:
+    if video is not None and video.videos:
         work = Path(tempfile.mkdtemp(prefix="ridecomfort-demo-"))
         videos, note, files = _render_videos(res, video, work, part)
     s = {
