@@ -154,7 +154,9 @@ def test_apparent_mass_tends_to_the_static_mass_and_the_default_is_nearer_the_hu
 
 def test_transmissibility_command_rejects_bad_arguments(tmp_path, capsys):
     assert main(["transmissibility", "--out", str(tmp_path), "--backrest-angle-deg", "90"]) == 2
-    assert "outside the allowed range" in capsys.readouterr().err
+    assert "--backrest-angle-deg must be a finite number >= -10 deg and <= 45 deg" in (
+        capsys.readouterr().err
+    )
     assert main(["transmissibility", "--out", str(tmp_path), "--n-nonlinear", "1"]) == 2
     assert main(["transmissibility", "--out", str(tmp_path), "--passenger", "soft"]) == 2
     assert "valid presets" in capsys.readouterr().err

@@ -26,6 +26,7 @@ from ridecomfort_mj import passenger as psg
 from ridecomfort_mj.errors import ParameterError
 from ridecomfort_mj.passenger import human_data
 from ridecomfort_mj.passenger.parameters import (
+    DEG,
     DISC_DIRECTIONS,
     DISCS,
     SEGMENTS,
@@ -35,6 +36,7 @@ from ridecomfort_mj.plotting import passenger as plots
 from ridecomfort_mj.progress import ProgressCallback
 from ridecomfort_mj.progress import check as check_progress
 from ridecomfort_mj.results import Result, value
+from ridecomfort_mj.settings import setting
 
 CHANNELS = {"L5_z": "acc_L5_z", "L3_z": "acc_L3_z", "head_z": "acc_head_z", "head_x": "acc_head_x"}
 """Transmissibility channels -> sensor entries (world-frame acceleration, gravity excluded).
@@ -736,3 +738,51 @@ def run(
         validation=plain(val),
         meta=plain(meta),
     )
+
+
+@dataclass(frozen=True)
+class TransmissibilityOptions:
+    """The study's settings (each field the ``transmissibility`` option of its name; its
+    doc: its setting); :meth:`run` runs :func:`run` with them.
+
+    Examples
+    --------
+    >>> from ridecomfort_mj.settings import check
+    >>> check(TransmissibilityOptions(n_nonlinear=1))
+    Traceback (most recent call last):
+    ...
+    ridecomfort_mj.errors.ParameterError: n_nonlinear must be a finite number >= 2, got 1
+    """
+
+    backrest_angle_deg: float = setting(
+        0.0,
+        unit="deg",
+        lo=-10.0,  # the range of Seat.backrest_angle (passenger.parameters)
+        hi=45.0,
+        doc="backrest inclination β (0 upright, positive reclined)",
+    )
+    n_nonlinear: int = setting(16, lo=2, doc="number of nonlinear sine-run frequencies")
+
+    def run(
+        self,
+        params: PassengerParameters | None = None,
+        progress: ProgressCallback | None = None,
+    ) -> TransmissibilityResult:
+        """:func:`run` of the passenger `params` (default: the default preset) with the
+        backrest at ``backrest_angle_deg``.
+
+        Parameters
+        ----------
+        params : PassengerParameters, optional
+        progress : callable, optional
+            As :func:`run`'s.
+
+        Returns
+        -------
+        TransmissibilityResult
+        """
+        params = params if params is not None else PassengerParameters()
+        beta = self.backrest_angle_deg * DEG
+        return run(
+            params.with_backrest_angle(beta), n_nonlinear=self.n_nonlinear, progress=progress
+        )
