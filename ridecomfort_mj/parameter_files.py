@@ -53,7 +53,7 @@ from ridecomfort_mj.passenger.parameters import (
     passenger_preset,
     preset_name,
 )
-from ridecomfort_mj.provenance import check_value, param_fields, provenance
+from ridecomfort_mj.provenance import check_value, param_fields, provenance, provenance_table
 from ridecomfort_mj.settings import setting
 from ridecomfort_mj.vehicle.parameters import VehicleParameters
 
@@ -574,11 +574,36 @@ class ParameterChoice:
         return passenger, vehicle
 
 
+@dataclasses.dataclass(frozen=True)
+class TemplateRequest:
+    """A complete parameter file to show (``ridecomfort params show``; each field the
+    option of its name).
+
+    Examples
+    --------
+    >>> TemplateRequest("seat", table=True).text().startswith("|")
+    True
+    """
+
+    kind: str = setting(
+        flag="kind", choices=tuple(KINDS), metavar="KIND", doc="one of " + ", ".join(KINDS)
+    )
+    table: bool = setting(False, doc="print the Markdown provenance table instead of the TOML file")
+
+    def text(self) -> str:
+        """The TOML :func:`template` of ``kind`` (every field, its unit, default, allowed
+        range and source) or, with ``table``, its Markdown provenance table; ends with a
+        newline."""
+        text = provenance_table(KINDS[self.kind]()) if self.table else template(self.kind)
+        return text + "\n"
+
+
 __all__ = [
     "KINDS",
     "PARAMETERS_DIR",
     "UNITS",
     "ParameterChoice",
+    "TemplateRequest",
     "apply_values",
     "as_record",
     "copy_parameter_files",

@@ -1,10 +1,6 @@
-"""``ridecomfort demo``: the main job (what ``make demo`` runs).
-
-The options are the settings of :class:`ridecomfort_mj.studies.demo.DemoConfig`,
-:class:`~ridecomfort_mj.studies.demo.VideoOptions` and the parameter choice;
-:func:`ridecomfort_mj.studies.demo.study` runs it and :func:`ridecomfort_mj.output.write`
-writes summary.json, the figures, runs, videos, report.md and report.html.
-"""
+"""``ridecomfort demo``, the main job (``make demo``). Options: the settings of
+:class:`~ridecomfort_mj.studies.demo.DemoConfig`, ``VideoOptions`` and the parameter choice;
+one :func:`ridecomfort_mj.studies.demo.study`, written by :func:`ridecomfort_mj.output.write`."""
 
 from __future__ import annotations
 
@@ -43,33 +39,16 @@ def run(args) -> int:
 
     t0 = time.perf_counter()
     choice = options.choice(args)
-    pas = choice.passenger_parameters()  # an unknown preset fails here, before any run
     cfg = options.from_args(demo.DemoConfig, args, passenger=args.passenger)
     video = options.from_args(demo.VideoOptions, args)
-    bar = _common.ProgressBar(
-        "demo", parts=demo.progress_parts(cfg.duration, video.fps, videos=video.videos)
-    )
+    parts = demo.progress_parts(cfg.duration, video.fps, videos=video.videos)
+    bar = _common.ProgressBar("demo", parts=parts)
     try:
-        result = demo.study(
-            cfg,
-            bar.part,
-            vehicle_params=choice.vehicle_parameters(),
-            passenger_params=pas,
-            seat_params=choice.seat(),
-            parameter_files=choice.sources(),
-            video=video,
-        )
+        result = demo.study(cfg, bar.part, choice=choice, video=video)
         bar.at(demo.STAGE_OUTPUTS)
         # write_files draws the figures: the reports embed them (the demo has no --no-plots)
-        written = output.write(
-            result,
-            args.out,
-            command=_common.command_line(),
-            plots=False,
-            force=args.force,
-            legacy=LEGACY_OUTPUT,
-            echo=None,
-        )
+        kw = {"plots": False, "force": args.force, "legacy": LEGACY_OUTPUT, "echo": None}
+        written = output.write(result, args.out, command=_common.command_line(), **kw)
         bar.finish()
     finally:
         bar.close()

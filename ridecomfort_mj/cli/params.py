@@ -1,11 +1,5 @@
-"""``ridecomfort params show vehicle|seat|passenger``: a complete parameter-file template.
-
-Prints (or writes with ``--out FILE``) the TOML file of one kind with every field, its SI
-unit, other units allowed, default, allowed range and source; ``--table`` prints the
-Markdown provenance table the READMEs show instead. Edit the file and pass it back with
-``--vehicle FILE`` / ``--seat-params FILE`` (simulate, demo, sweep). The format is described in
-:mod:`ridecomfort_mj.parameter_files`.
-"""
+"""``ridecomfort params show vehicle|seat|passenger``: a complete parameter file
+(:class:`ridecomfort_mj.parameter_files.TemplateRequest`) to edit and pass back."""
 
 from __future__ import annotations
 
@@ -13,9 +7,9 @@ import sys
 from pathlib import Path
 
 from ridecomfort_mj.cli import _common
+from ridecomfort_mj.cli.options import add_settings, from_args
 from ridecomfort_mj.io import atomic_write_bytes
-from ridecomfort_mj.parameter_files import KINDS, template
-from ridecomfort_mj.provenance import provenance_table
+from ridecomfort_mj.parameter_files import TemplateRequest
 
 
 def register(sub) -> None:
@@ -28,28 +22,17 @@ def register(sub) -> None:
     s = actions.add_parser(
         "show",
         help="print a complete template: every field, unit, default, source",
-        description="Print the TOML template of KIND (every field with "
-        "its unit, default, allowed range and source).",
+        description="Print the TOML template of KIND (every field with its unit, default, "
+        "allowed range and source).",
     )
-    s.add_argument("kind", choices=tuple(KINDS), metavar="KIND", help="one of " + ", ".join(KINDS))
-    s.add_argument(
-        "--table",
-        action="store_true",
-        help="print the Markdown provenance table instead of the TOML file",
-    )
-    s.add_argument(
-        "--out",
-        type=Path,
-        default=None,
-        metavar="FILE",
-        help="write to FILE instead of standard output",
-    )
+    add_settings(s, TemplateRequest)
+    s.add_argument("--out", type=Path, metavar="FILE", help="write to FILE instead of stdout")
     s.set_defaults(func=run_show)
     p.set_defaults(func=_common.needs_action("ridecomfort params", actions, "an ACTION"))
 
 
 def run_show(args) -> int:
-    text = (provenance_table(KINDS[args.kind]()) if args.table else template(args.kind)) + "\n"
+    text = from_args(TemplateRequest, args).text()
     if args.out is None:
         sys.stdout.write(text)
     else:

@@ -1,7 +1,6 @@
-"""``ridecomfort render RUN_DIR [RUN_DIR ...]``: saved runs (:mod:`ridecomfort_mj.io.runfile`)
-side by side to an mp4; the options are the settings of
-:class:`ridecomfort_mj.render.options.RenderOptions`. Exit codes: 0 written, 2 bad
-arguments or run files, 3 no off-screen GL or no ffmpeg."""
+"""``ridecomfort render RUN_DIR [RUN_DIR ...]``: saved runs side by side to an mp4 (options:
+:class:`ridecomfort_mj.render.options.RenderOptions`). Exit 0 written, 2 bad arguments or
+run files, 3 no off-screen GL or no ffmpeg."""
 
 from __future__ import annotations
 
@@ -9,6 +8,7 @@ import sys
 
 from ridecomfort_mj.cli import _common
 from ridecomfort_mj.cli.options import add_settings, from_args
+from ridecomfort_mj.errors import RenderUnavailable
 from ridecomfort_mj.render.options import RenderOptions
 
 
@@ -24,17 +24,11 @@ def register(subparsers) -> None:
     )
     p.add_argument("run_dirs", nargs="+", metavar="RUN_DIR", help="saved run directory")
     add_settings(p, RenderOptions)
-    p.add_argument(
-        "--out",
-        metavar="FILE.mp4",
-        help="output file (default RUN_DIR/<view>.mp4 of the first run)",
-    )
+    p.add_argument("--out", metavar="FILE.mp4", help="default: <view>.mp4 in the first RUN_DIR")
     p.set_defaults(func=run)
 
 
 def run(args) -> int:
-    from ridecomfort_mj.errors import RenderUnavailable
-
     bar = _common.ProgressBar("render", None)  # n/total frames, on a terminal only
     try:
         info = from_args(RenderOptions, args).render(args.run_dirs, args.out, progress=bar)

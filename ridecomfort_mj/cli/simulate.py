@@ -1,10 +1,6 @@
-"""``ridecomfort simulate``: the full car over a road (Chapter 3 of the spec).
-
-The options are the settings of :class:`ridecomfort_mj.studies.simulate.SimulateConfig`
-and the parameter choice; :func:`ridecomfort_mj.studies.simulate.run` drives the run and
-:func:`ridecomfort_mj.output.write` writes it (``summary.json``, ``signals.npz``,
-``run.json`` + ``run.npz``, the ``--export`` files and the plots).
-"""
+"""``ridecomfort simulate``: the full car over a road (spec Chapter 3). Options: the settings
+of :class:`ridecomfort_mj.studies.simulate.SimulateConfig` and the parameter choice; one
+:func:`ridecomfort_mj.studies.simulate.run`, written by :func:`ridecomfort_mj.output.write`."""
 
 from __future__ import annotations
 

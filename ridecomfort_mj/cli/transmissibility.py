@@ -6,9 +6,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ridecomfort_mj.cli import _common
-from ridecomfort_mj.cli.options import add_passenger_argument, add_settings, from_args
-from ridecomfort_mj.cli.options import passenger_parameters_from_args as passenger
+from ridecomfort_mj.cli import _common, options
 from ridecomfort_mj.studies.transmissibility import TransmissibilityOptions
 
 
@@ -26,18 +24,18 @@ def register(sub) -> None:
     p.add_argument(
         "--out", type=Path, default=Path("results/transmissibility"), help="output directory"
     )
-    add_settings(p, TransmissibilityOptions)
-    add_passenger_argument(p)
+    options.add_settings(p, TransmissibilityOptions)
+    options.add_passenger_argument(p)
     p.set_defaults(func=run)
 
 
 def run(args) -> int:
     from ridecomfort_mj import output
 
-    options = from_args(TransmissibilityOptions, args)
+    study = options.from_args(TransmissibilityOptions, args)
     bar = _common.ProgressBar("transmissibility", unit="%")
     try:
-        result = options.run(passenger(args), progress=bar)
+        result = study.run(options.passenger_parameters_from_args(args), progress=bar)
     finally:
         bar.close()
     output.write(result, args.out, command=_common.command_line(), staged=False)

@@ -27,7 +27,11 @@ from ridecomfort_mj.errors import ParameterError
 from ridecomfort_mj.io import atomic_write_bytes, save_figure, versions
 from ridecomfort_mj.io.atomic import json_default
 from ridecomfort_mj.metrics import arc, iso2631, measured, weighting
-from ridecomfort_mj.parameter_files import copy_parameter_files, parameter_record
+from ridecomfort_mj.parameter_files import (
+    ParameterChoice,
+    copy_parameter_files,
+    parameter_record,
+)
 from ridecomfort_mj.passenger.parameters import DEFAULT_PRESET, Seat
 from ridecomfort_mj.plotting import demo as demo_plots
 from ridecomfort_mj.plotting.demo import deflection_title
@@ -820,6 +824,7 @@ def study(
     seat_params=None,
     parameter_files: dict | None = None,
     video: VideoOptions | None = None,
+    choice: ParameterChoice | None = None,
 ) -> DemoResult:
     """The demo as one call: :func:`run`, its ratings and (with `video`) its two videos.
 
@@ -835,6 +840,9 @@ def study(
         The parameter files by kind (vehicle, seat, passenger), copied into the result.
     video : VideoOptions, optional
         Render the passenger and the car videos (None or ``videos`` False: no videos).
+    choice : ParameterChoice, optional
+        The presets and parameter files a command's options name: the vehicle, passenger
+        and seat parameters and the parameter files (instead of those four keywords).
 
     Returns
     -------
@@ -847,6 +855,10 @@ def study(
         Bad parameters or video options.
     """
     part = part or (lambda name: None)
+    if choice is not None:  # the passenger first: an unknown preset fails before any run
+        passenger_params = choice.passenger_parameters()
+        vehicle_params, seat_params = choice.vehicle_parameters(), choice.seat()
+        parameter_files = choice.sources()
 
     def on_run(done: int, total: int, what: str) -> None:  # run's progress, in parts
         half = total // 2
