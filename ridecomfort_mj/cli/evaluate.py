@@ -1,25 +1,18 @@
-"""``ridecomfort evaluate REC [REC ...] --out DIR``: measured records in, every rating out.
-
-Parses the options into an :class:`~ridecomfort_mj.studies.evaluation.EvaluateConfig`,
-makes the one library call :func:`ridecomfort_mj.studies.evaluation.evaluate` (read, check
-plausibility, rate every location, optionally drive the passenger) and hands its result to
-:func:`ridecomfort_mj.output.write`. One record: ``DIR/evaluation.json``,
-``DIR/report.html`` and the figures; several: the same in ``DIR/<record name>/`` and the
-table ``DIR/table.json``, ``table.csv``, ``table.html``.
-"""
+"""``ridecomfort evaluate REC [REC ...] --out DIR``: the options of
+:class:`~ridecomfort_mj.studies.evaluation.EvaluateConfig` and
+:class:`~ridecomfort_mj.metrics.iso2631_5.SpinalHistory`, one call of
+:func:`~ridecomfort_mj.studies.evaluation.evaluate`, its result written by
+:func:`ridecomfort_mj.output.write` (``evaluation.json``, ``report.html``, the figures; for
+several records each in ``DIR/<record name>/`` and ``table.json/.csv/.html``)."""
 
 from __future__ import annotations
 
 import sys
-from pathlib import Path
 
 from ridecomfort_mj.cli import _common
-from ridecomfort_mj.cli.options import (
-    add_neck_argument,
-    add_passenger_argument,
-    add_plots_argument,
-    passenger_parameters_from_args,
-)
+from ridecomfort_mj.cli import options as opt
+from ridecomfort_mj.metrics.iso2631_5 import SpinalHistory
+from ridecomfort_mj.studies.evaluation import DRIVE_SETTING, EvaluateConfig
 
 
 def register(subparsers) -> None:
@@ -27,106 +20,27 @@ def register(subparsers) -> None:
         "evaluate",
         help="rate a measured record (CSV, .mat, TDMS, MDF) at every ISO 2631-1 location; "
         "optionally drive the passenger with it",
-        description=(
-            "Read a test record, map its columns to logical channels (t; seat pad ax ay az "
-            "rx ry rz; back_ax..; feet_ax..; floor_ax.. floor_ry), convert units to SI and "
-            "write evaluation.json plus figures to --out."
-        ),
-    )
-    p.add_argument(
-        "file",
-        metavar="REC",
-        nargs="+",
-        help="record(s): .csv, .mat, .tdms (extra 'tdms'), "
-        ".mf4/.mdf (extra 'mdf'; other extensions with --format); several records give "
-        "one table (table.csv, table.html) besides each one's results",
+        description="Read a test record, map its columns to logical channels (t; seat pad ax "
+        "ay az rx ry rz; back_ax..; feet_ax..; floor_ax.. floor_ry), convert units to SI and "
+        "write evaluation.json plus figures to --out.",
     )
     p.add_argument("--out", required=True, metavar="DIR", help="output directory (created)")
-    p.add_argument(
-        "--map",
-        default=None,
-        metavar="t=COL,az=COL,...|FILE.toml",
-        help="logical channel = record column, or a TOML file with [map], [units] "
-        "and fs (default: columns already named t, ax, ay, az, ...)",
-    )
-    p.add_argument(
-        "--units",
-        default=None,
-        metavar="az=g,...",
-        help="unit per logical channel: m/s^2 (default), g, mg, mm/s^2, cm/s^2, "
-        "ft/s^2, in/s^2; rad/s^2, deg/s^2; time s, ms, us, min (default for a TDMS or MDF "
-        "channel: the unit stored in the file; this option wins)",
-    )
-    p.add_argument(
-        "--window",
-        default=None,
-        metavar="T0:T1",
-        help="evaluate only T0 <= t < T1 [s] of each record (T0: or :T1 for an open end)",
-    )
-    p.add_argument(
-        "--strict",
-        action="store_true",
-        help="fail (exit 2, nothing written) on a plausibility warning: a record whose "
-        "values are not accelerations in the declared unit",
-    )
-    p.add_argument(
-        "--fs",
-        type=float,
-        default=None,
-        metavar="HZ",
-        help="sampling rate, for a record without a time column [Hz]",
-    )
-    p.add_argument(
-        "--format",
-        default=None,
-        choices=("csv", "mat", "tdms", "mdf"),
-        help="reader (default: from the file extension)",
-    )
-    _common.add_rating_arguments(p)
-    p.add_argument(
-        "--drive",
-        action="store_true",
-        help="drive the passenger model with the floor (seat-track) accelerations "
-        "floor_az, floor_ax, floor_ry and report ARC and disc deflections",
-    )
-    add_plots_argument(p, help="write evaluation.json and report.html without figures")
-    _common.add_spinal_history_arguments(p)
-    add_passenger_argument(p)
-    add_neck_argument(p)
-    p.add_argument(
-        "--seat-params",
-        dest="seat_params",
-        type=Path,
-        default=None,
-        metavar="FILE",
-        help="seat parameter file for --drive (TOML; template: `ridecomfort params show seat`)",
-    )
+    opt.add_settings(p, EvaluateConfig)
+    opt.add_field(p, "drive", DRIVE_SETTING, False)
+    opt.add_settings(p, SpinalHistory, title="ISO 2631-5 exposure history (Annex C)")
+    opt.add_settings(p, opt.ParameterChoice, only=(*opt.PASSENGER, "seat_params"))
     _common.add_force(p)
     p.set_defaults(func=run)
 
 
-def config(args):
-    """The :class:`~ridecomfort_mj.studies.evaluation.EvaluateConfig` of the command line
-    (options checked: a bad preset, history or rating option fails before any work)."""
-    from ridecomfort_mj.studies import evaluation
-
-    _common.check_rating_arguments(args)
-    return evaluation.EvaluateConfig(
-        files=tuple(args.file),
-        mapping=args.map,
-        units=args.units,
-        fs=args.fs,
-        window=args.window,
-        fmt=args.format,
-        exposure_hours=args.exposure_hours,
-        method=args.method,
-        f_max=args.f_max,
-        spinal_history=_common.spinal_history(args),
-        strict=args.strict,
-        drive=passenger_parameters_from_args(args) if args.drive else None,
-        passenger_label=str(args.passenger) if args.drive else None,
-        neck_deflection=args.neck_deflection,
-        plots=not args.no_plots,
+def config(args) -> EvaluateConfig:
+    """The checked :class:`EvaluateConfig` of the command line (a bad option, history or
+    preset fails before any work)."""
+    history = opt.from_args(SpinalHistory, args).keywords()
+    drive = opt.choice(args).passenger_parameters() if args.drive else None
+    label = str(args.passenger) if args.drive else None
+    return opt.from_args(
+        EvaluateConfig, args, spinal_history=history, drive=drive, passenger_label=label
     )
 
 

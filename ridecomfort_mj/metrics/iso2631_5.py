@@ -72,6 +72,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ridecomfort_mj.errors import ParameterError
+from ridecomfort_mj.settings import setting
 
 EDITION = "ISO 2631-5:2018"
 
@@ -605,6 +606,44 @@ def assess_channels(channels: Mapping[str, np.ndarray], fs: float, **kwargs) -> 
     return assess(channels["az"], fs, **kwargs).to_json()
 
 
+@dataclass(frozen=True)
+class SpinalHistory:
+    """The exposure history of Annex C (Formulae C.3-C.5): when the exposure started, how
+    many years, how many days a year, whose spine (each field is the option of its name;
+    defaults: the worked example, module docstring).
+
+    Examples
+    --------
+    >>> SpinalHistory(years=30).keywords()
+    {'start_age': 20.0, 'years': 30, 'days_per_year': 120.0, 'sex': 'male'}
+    >>> SpinalHistory(years=0).keywords()  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    ridecomfort_mj.errors.ParameterError: ISO 2631-5: years of exposure must be a whole ...
+    """
+
+    start_age: float = setting(
+        DEFAULT_START_AGE, unit="years", metavar="YEARS", doc="age at which the exposure started"
+    )
+    years: int = setting(
+        DEFAULT_YEARS, flag="--exposure-years", metavar="N", doc="years of exposure"
+    )
+    days_per_year: float = setting(DEFAULT_DAYS_PER_YEAR, metavar="N", doc="exposure days a year")
+    sex: str = setting("male", choices=SEXES, doc="Annex C's 82 kg male or 64 kg female spine")
+
+    def keywords(self) -> dict:
+        """The keyword arguments of :func:`assess` (and :func:`risk_factor`), checked by
+        :func:`risk_factor` (a ParameterError before any work)."""
+        kw = {
+            "start_age": self.start_age,
+            "years": self.years,
+            "days_per_year": self.days_per_year,
+            "sex": self.sex,
+        }
+        risk_factor(1.0, **kw)
+        return kw
+
+
 __all__ = [
     "DEFAULT_DAYS_PER_YEAR",
     "DEFAULT_START_AGE",
@@ -613,6 +652,7 @@ __all__ = [
     "M_Z",
     "RISK_LEVELS",
     "SpinalDose",
+    "SpinalHistory",
     "acceleration_dose",
     "assess",
     "assess_channels",

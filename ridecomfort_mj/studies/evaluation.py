@@ -38,9 +38,11 @@ from ridecomfort_mj.errors import ParameterError
 from ridecomfort_mj.io import atomic_write_bytes, records, versions
 from ridecomfort_mj.metrics import locations, measured, record_evaluation
 from ridecomfort_mj.passenger import measured_input
+from ridecomfort_mj.passenger.model import neck_setting
 from ridecomfort_mj.plotting import evaluation as evaluation_plots
 from ridecomfort_mj.plotting import metrics as metrics_plots
 from ridecomfort_mj.results import Result, side, value
+from ridecomfort_mj.settings import Setting, setting
 
 clean_json = record_evaluation.clean_json
 
@@ -67,10 +69,17 @@ class _FileResult(Result):
 # evaluate
 # ---------------------------------------------------------------------------------------
 
+#: The ``--drive`` option: :attr:`EvaluateConfig.drive` is then the passenger chosen.
+DRIVE_SETTING = Setting(
+    doc="drive the passenger model with the floor (seat-track) accelerations floor_az, "
+    "floor_ax, floor_ry and report ARC and disc deflections"
+)
+
 
 @dataclasses.dataclass(frozen=True)
 class EvaluateConfig:
-    """What ``ridecomfort evaluate`` was asked (each field is the option of that name).
+    """What ``ridecomfort evaluate`` was asked (each field is the option of its name: its
+    doc is its setting's; ``ridecomfort metrics`` takes the rating options).
 
     Attributes
     ----------
@@ -79,41 +88,112 @@ class EvaluateConfig:
     mapping, units, fs, window, fmt
         ``--map``, ``--units``, ``--fs`` [Hz], ``--window`` and ``--format``
         (:func:`ridecomfort_mj.metrics.record_evaluation.channel_map`, ``read``).
-    exposure_hours : float
-        Daily exposure [h] (health zone, A(8), ISO 2631-5).
-    method : str
-        Weighting implementation, ``"fft"`` or ``"iir"``.
-    f_max : float or None
-        Highest frequency evaluated [Hz].
+    exposure_hours, method, f_max
+        How a record is rated: daily exposure [h] (health zone, A(8), ISO 2631-5),
+        weighting implementation, highest frequency evaluated [Hz].
     spinal_history : dict or None
-        ISO 2631-5 Annex C exposure history (``iso2631_5.assess`` keywords).
+        ISO 2631-5 Annex C exposure history (``iso2631_5.SpinalHistory.keywords``).
     strict : bool
         A plausibility warning fails (nothing written).
     drive : PassengerParameters or None
-        Drive this passenger with the floor accelerations (``None``: no drive).
+        Drive this passenger with the floor accelerations (``None``: no drive; the option
+        is :data:`DRIVE_SETTING`).
     passenger_label : str or None
         The ``--passenger`` value as given (recorded in ``drive.passenger``).
     neck_deflection : str
         Reading of the neck's deflection for ARC.
     plots : bool
         List (and draw) the figures.
+
+    Examples
+    --------
+    >>> EvaluateConfig(files=("r.csv",), exposure_hours=2.0).rating()["exposure_hours"]
+    2.0
+    >>> from ridecomfort_mj import settings
+    >>> settings.check(EvaluateConfig(files=("r.csv",), f_max=0.0), flags=True)
+    Traceback (most recent call last):
+    ...
+    ridecomfort_mj.errors.ParameterError: --f-max must be a finite number > 0 Hz, got 0.0
     """
 
-    files: tuple[str, ...]
-    mapping: str | None = None
-    units: str | None = None
-    fs: float | None = None
-    window: str | None = None
-    fmt: str | None = None
-    exposure_hours: float = 8.0
-    method: str = "fft"
-    f_max: float | None = None
+    files: tuple[str, ...] = setting(
+        metavar="REC",
+        nargs="+",
+        doc="record(s): .csv, .mat, .tdms (extra 'tdms'), .mf4/.mdf (extra 'mdf'; other "
+        "extensions with --format); several records give one table (table.csv, table.html) "
+        "besides each one's results",
+    )
+    mapping: str | None = setting(
+        None,
+        flag="--map",
+        metavar="t=COL,az=COL,...|FILE.toml",
+        doc="logical channel = record column, or a TOML file with [map], [units] and fs "
+        "(default: columns already named t, ax, ay, az, ...)",
+    )
+    units: str | None = setting(
+        None,
+        metavar="az=g,...",
+        doc="unit per logical channel: m/s^2 (default), g, mg, mm/s^2, cm/s^2, ft/s^2, "
+        "in/s^2; rad/s^2, deg/s^2; time s, ms, us, min (default for a TDMS or MDF channel: "
+        "the unit stored in the file; this option wins)",
+    )
+    fs: float | None = setting(
+        None,
+        unit="Hz",
+        kind=float,
+        metavar="HZ",
+        doc="sampling rate, for a record without a time column",
+    )
+    window: str | None = setting(
+        None,
+        metavar="T0:T1",
+        doc="evaluate only T0 <= t < T1 [s] of each record (T0: or :T1 for an open end)",
+    )
+    fmt: str | None = setting(
+        None,
+        flag="--format",
+        choices=("csv", "mat", "tdms", "mdf"),
+        doc="reader (default: from the file extension)",
+    )
+    exposure_hours: float = setting(
+        8.0,
+        unit="h",
+        lo=0.0,
+        lo_open=True,
+        doc="daily exposure for the ISO 2631-1 health guidance zone, A(8) (Directive "
+        "2002/44/EC) and the ISO 2631-5 daily dose",
+    )
+    method: str = setting(
+        "fft", choices=("fft", "iir"), doc="weighting implementation (fft: exact to Nyquist)"
+    )
+    f_max: float | None = setting(
+        None,
+        unit="Hz",
+        lo=0.0,
+        lo_open=True,
+        metavar="HZ",
+        doc="highest frequency to evaluate, for records sampled below 160 Hz",
+    )
     spinal_history: Mapping | None = None
-    strict: bool = False
+    strict: bool = setting(
+        False,
+        doc="fail (exit 2, nothing written) on a plausibility warning: a record whose values "
+        "are not accelerations in the declared unit (metrics: m/s^2)",
+    )
     drive: Any = None
     passenger_label: str | None = None
-    neck_deflection: str = passenger.DEFAULT_NECK_READING
-    plots: bool = True
+    neck_deflection: str = neck_setting()
+    plots: bool = setting(
+        True,
+        flag="--no-plots",
+        old="--no-plot",
+        doc="write the JSON (and evaluate's report.html) without figures",
+    )
+
+    def rating(self) -> dict[str, Any]:
+        """The keywords of :func:`measure`: how a record is rated and what is written."""
+        names = ("exposure_hours", "method", "f_max", "spinal_history", "strict", "plots")
+        return {n: getattr(self, n) for n in names}
 
     def channel_map(self) -> records.ChannelMap:
         """The channel map of ``mapping``, ``units``, ``fs``."""
@@ -606,6 +686,7 @@ def measure(
 
 
 __all__ = [
+    "DRIVE_SETTING",
     "EvaluateConfig",
     "EvaluationResult",
     "EvaluationTableResult",
