@@ -31,6 +31,7 @@ from ridecomfort_mj.passenger import human_data
 from ridecomfort_mj.passenger.parameters import PassengerParameters, passenger_preset
 from ridecomfort_mj.progress import ProgressCallback, Stages
 from ridecomfort_mj.results import Result, value
+from ridecomfort_mj.settings import check, setting
 from ridecomfort_mj.studies import control as control_study
 from ridecomfort_mj.studies import transmissibility as T
 
@@ -287,6 +288,46 @@ def passengers(
     if not out:
         raise ParameterError("--presets and --lumbar-preloads select no passenger")
     return out
+
+
+@dataclass(frozen=True)
+class PresetsOptions:
+    """What ``study presets`` compares and for how long (each field is the option of its
+    name: its doc is its setting's); :meth:`run` is :func:`run` of :meth:`passengers`.
+
+    Examples
+    --------
+    >>> PresetsOptions(presets="initial_settle", lumbar_preloads="60").passengers()[0]
+    'initial_settle'
+    >>> PresetsOptions(duration=0.0).run()
+    Traceback (most recent call last):
+    ...
+    ridecomfort_mj.errors.ParameterError: duration must be a finite number > 0 s, got 0.0
+    """
+
+    presets: str | None = setting(
+        None,
+        doc="comma-separated preset names (default: the six initial_settle variants of "
+        "docs/passenger.md, studies.presets.DEFAULT_PRESETS)",
+    )
+    lumbar_preloads: str = setting(
+        "",
+        unit="N",
+        metavar="N,N",
+        doc="also the default settled passenger with the lumbar support moved to these "
+        "preloads (not presets)",
+    )
+    duration: float = setting(10.0, unit="s", lo=0.0, lo_open=True, doc="simulated time per road")
+
+    def passengers(self) -> list[str | PassengerParameters]:
+        """:func:`passengers` of the comma lists (ParameterError for an unknown preset)."""
+        names = DEFAULT_PRESETS if self.presets is None else self.presets.split(",")
+        return passengers(names, self.lumbar_preloads.split(","))
+
+    def run(self, progress: ProgressCallback | None = None) -> PresetsResult:
+        """:func:`run` of the checked options (ParameterError before any work)."""
+        check(self)
+        return run(self.passengers(), duration=self.duration, progress=progress)
 
 
 @dataclass(frozen=True, eq=False)
