@@ -302,11 +302,11 @@ def test_flags_are_aligned_and_old_spellings_still_work(capsys):
     err = capsys.readouterr().err
     assert "--road-seed is now --seed" in err and "--road is now --roads" in err
     a = parser.parse_args(["study", "weights", "--road-class", "C", "--no-plot", "--out", "x"])
-    assert a.road == "C" and a.no_plots is True
+    assert a.road_class == "C" and a.no_plots is True
     a = parser.parse_args(["study", "weights", "--out", "x"])
-    assert a.road == "B" and a.no_plots is False and a.seed == 0
+    assert a.road_class == "B" and a.no_plots is False and a.seed == 0
     a = parser.parse_args(["study", "standards", "--road", "D", "--out", "x"])
-    assert a.road == "D"
+    assert a.road_class == "D"
     for argv in (["sweep", "--help"], ["study", "weights", "--help"]):
         with pytest.raises(SystemExit):
             parser.parse_args(argv)

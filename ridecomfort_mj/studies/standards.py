@@ -63,6 +63,7 @@ from ridecomfort_mj.metrics import arc, bs6841, iso2631, measured, vdi2057
 from ridecomfort_mj.metrics.vdi2057 import DEFAULT_K_FORM, EDITION, K_FORMS
 from ridecomfort_mj.passenger.parameters import DEFAULT_PRESET
 from ridecomfort_mj.results import Result, value
+from ridecomfort_mj.settings import setting
 from ridecomfort_mj.studies import runner
 from ridecomfort_mj.studies.weights import (
     WeightsParameters,
@@ -114,17 +115,45 @@ class StandardsParameters:
         A preset name or PassengerParameters fields.
     vehicle : dict or None
         VehicleParameters fields; None = Table 13.
+
+    The fields with a setting are the options of ``study standards`` (``road_class`` is
+    ``--road``, ``arc`` is ``--no-arc``).
     """
 
-    speed: float = 25.0  #: m/s; spec Section 3.12 random-road run (U_0 = 25 m/s)
-    duration: float = 10.0  #: s per run; assumed, as the weight study
-    road_class: str = "B"  #: base class of the scaled roads (the scale makes it continuous)
+    #: m/s; spec Section 3.12 random-road run (U_0 = 25 m/s)
+    speed: float = setting(25.0, unit="m/s", doc="car speed")
+    #: s per run; assumed, as the weight study
+    duration: float = setting(10.0, unit="s", doc="simulated time per run")
+    #: base class of the scaled roads (the scale makes it continuous)
+    road_class: str = setting(
+        "B",
+        flag="--road",
+        old="--road-class",
+        metavar="ROAD",
+        doc="ISO 8608 base class A..H (then scaled)",
+    )
     seat: str = "rr"  #: rear right; spec Chapter 5 (LQR run over a random road)
-    variant: str = "dissertation"  #: forms brought to the thresholds (module docstring)
-    vdi_form: str = DEFAULT_K_FORM  #: reading of Eq. 79 in the dissertation variant
+    #: forms brought to the thresholds (module docstring)
+    variant: str = setting(
+        "dissertation",
+        choices=VARIANTS,
+        doc="forms brought to the thresholds: the spec's Eq. 75/77/79 or the standards' own "
+        "(both are recorded)",
+    )
+    #: reading of Eq. 79 in the dissertation variant
+    vdi_form: str = setting(
+        DEFAULT_K_FORM,
+        choices=K_FORMS,
+        doc="reading of spec Eq. 79 (VDI 2057:1987 K) in the dissertation variant: the "
+        "spectral integral with its df (independent of the record length) or the plain sum "
+        "of DFT-line amplitudes (grows like the square root of the duration)",
+    )
     rtol: float = 0.005  #: relative tolerance on the metric at its threshold [-]; assumed
     max_evaluations: int = 12  #: car runs per standard and road before giving up
-    arc: bool = True  #: run the passenger at each threshold and record its ARC (Eq. 84)
+    #: run the passenger at each threshold and record its ARC (Eq. 84)
+    arc: bool = setting(
+        True, flag="--no-arc", doc="skip the passenger runs (ARC at the thresholds)"
+    )
     passenger: str | dict = (
         DEFAULT_PRESET  #: preset name or PassengerParameters fields (weights.WeightsParameters)
     )

@@ -58,7 +58,11 @@ from ridecomfort_mj import road as road_mod
 from ridecomfort_mj.errors import DivergenceError
 from ridecomfort_mj.io import dataclass_from_dict
 from ridecomfort_mj.metrics import arc
-from ridecomfort_mj.passenger.model import DEFAULT_NECK_READING, NECK_READINGS, neck_deflections
+from ridecomfort_mj.passenger.model import (
+    NECK_READINGS,
+    neck_deflections,
+    neck_setting,
+)
 from ridecomfort_mj.passenger.parameters import (
     DEFAULT_PRESET,
     PassengerParameters,
@@ -66,6 +70,7 @@ from ridecomfort_mj.passenger.parameters import (
 )
 from ridecomfort_mj.plotting import weights as weights_plot
 from ridecomfort_mj.results import Result, value
+from ridecomfort_mj.settings import setting
 from ridecomfort_mj.studies import runner
 from ridecomfort_mj.studies import timestep as timestep_check
 
@@ -120,11 +125,19 @@ class WeightsParameters:
         Passenger stepper (module docstring).
     timestep : float or None
         ETD step [s]; None = :data:`ETD_TIMESTEP`.
+
+    The fields with a setting are the options of ``study weights`` (``road_class`` is
+    ``--road``).
     """
 
-    speed: float = 25.0  #: m/s; spec Section 3.12 random-road run (U_0 = 25 m/s)
-    duration: float = 10.0  #: s per run; assumed (module docstring)
-    road_class: str = "B"  #: ISO 8608 class; assumed
+    #: m/s; spec Section 3.12 random-road run (U_0 = 25 m/s)
+    speed: float = setting(25.0, unit="m/s", doc="car speed")
+    #: s per run; assumed (module docstring)
+    duration: float = setting(10.0, unit="s", doc="simulated time per run")
+    #: ISO 8608 class; assumed
+    road_class: str = setting(
+        "B", flag="--road", old="--road-class", metavar="ROAD", doc="ISO 8608 class A..H"
+    )
     psd_scale: float = 1.0  #: multiplier on the class's G_d(n0) [-]; 1 = the class mean
     seat: str = "rr"  #: rear right; spec Chapter 5 (LQR run over a random road)
     #: passenger preset name (docs/passenger.md, "Presets"), or the fields of a
@@ -135,10 +148,14 @@ class WeightsParameters:
     vehicle: dict | None = None
     #: reading of the neck's deflections (ARC's Neck terms): "interface" (the spec's,
     #: between the Table 11 interface points) or "joint" (the chain's joint coordinates)
-    neck_deflection: str = DEFAULT_NECK_READING
+    neck_deflection: str = neck_setting()
     #: passenger stepper: "auto" (ETD where :func:`stepper_check` passes, else RK4),
     #: "rk4" (the model's step) or "etd" (module docstring)
-    stepper: str = "auto"
+    stepper: str = setting(
+        "auto",
+        choices=STEPPERS,
+        doc="passenger stepper; auto: ETD at 2 ms where its check on the study's road passes",
+    )
     #: ETD step [s] (None: :data:`ETD_TIMESTEP`); not used by RK4
     timestep: float | None = None
 
