@@ -298,7 +298,7 @@ def test_flags_are_aligned_and_old_spellings_still_work(capsys):
 
     parser = build_parser()
     a = parser.parse_args(["sweep", "--road-seed", "3", "--road", "A,B", "--out", "x"])
-    assert a.seed == 3 and a.roads == "A,B"
+    assert a.seed == 3 and a.road == "A,B"
     err = capsys.readouterr().err
     assert "--road-seed is now --seed" in err and "--road is now --roads" in err
     a = parser.parse_args(["study", "weights", "--road-class", "C", "--no-plot", "--out", "x"])

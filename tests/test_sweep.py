@@ -212,7 +212,7 @@ def test_scene_mode_close_to_one_way(tmp_path):
         (["--mode", "twoway"], "mode 'twoway': allowed are one-way, scene"),
         (["--speed", "0:10"], "--speed '0:10': write start:stop:step"),
         (["--vary", "vehicle.total_mass"], "write GROUP.FIELD=V1,V2"),
-        (["--workers", "0"], "--workers must be >= 1"),
+        (["--workers", "0"], "--workers must be a finite number >= 1"),
         # the executor options of every batch command (cli/options.py), TLS included
         (["--serial", "--dask"], "do not combine it with --workers or --dask"),
         (["--scheduler", "tcp://127.0.0.1:1", "--workers", "2"], "give one of them"),

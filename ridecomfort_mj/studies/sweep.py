@@ -48,6 +48,7 @@ from ridecomfort_mj.parameter_files import apply_values, to_si
 from ridecomfort_mj.passenger.parameters import DEG, PassengerParameters, Seat
 from ridecomfort_mj.plotting import sweeps as plots
 from ridecomfort_mj.results import Result, value
+from ridecomfort_mj.settings import flag_of, setting, settings
 from ridecomfort_mj.studies import runner
 from ridecomfort_mj.vehicle.parameters import VehicleParameters
 
@@ -126,21 +127,61 @@ class SweepSpec:
     road_seed : int
         Seed of every point's road (common random numbers).
     mode : {"one-way", "scene"}
+
+    The fields with a setting are the options of ``ridecomfort sweep`` (``road`` is
+    ``--roads``, ``backrest_deg`` ``--backrest``, ``fields`` ``--vary``); an axis may be
+    given as the option's text, a swept field as ``"GROUP.FIELD=V1,V2"``.
+
+    Examples
+    --------
+    >>> spec = SweepSpec(speed="10:20:5", road="A,B", fields=("vehicle.total_mass=1200",))
+    >>> spec.speed, spec.road, spec.fields
+    ((10.0, 15.0, 20.0), ('A', 'B'), (('vehicle.total_mass', (1200.0,)),))
     """
 
-    speed: tuple[float, ...] = (25.0,)
-    road: tuple[str, ...] = ("A",)
-    seat: tuple[str, ...] = ("rr",)
-    backrest_deg: tuple[float, ...] = (0.0,)
-    fields: tuple[tuple[str, tuple[Any, ...]], ...] = ()
+    speed: tuple[float, ...] = setting((25.0,), unit="m/s", doc="speeds: a,b,c or start:stop:step")
+    road: tuple[str, ...] = setting(
+        ("A",), flag="--roads", old="--road", doc="ISO 8608 classes, comma-separated (A..H)"
+    )
+    seat: tuple[str, ...] = setting(("rr",), doc="seat positions, comma-separated (fl, fr, rl, rr)")
+    backrest_deg: tuple[float, ...] = setting(
+        (0.0,),
+        flag="--backrest",
+        unit="deg",
+        doc="backrest angles (-10..45): a,b or start:stop:step",
+    )
+    fields: tuple[tuple[str, tuple[Any, ...]], ...] = setting(
+        (),
+        flag="--vary",
+        append=True,
+        metavar="GROUP.FIELD=V1,V2",
+        doc="sweep a parameter-file field too, e.g. vehicle.total_mass=1200,1500 or "
+        "'seat.cushion_stiffness=60 kN/m,80 kN/m' (repeatable; fields: "
+        "`ridecomfort params show vehicle|seat`)",
+    )
     vehicle: VehicleParameters = field(default_factory=VehicleParameters)
     seat_params: Seat = field(default_factory=Seat)
     #: the base passenger (a preset or a ``--passenger FILE``); ``seat_params`` replaces its seat
     passenger: PassengerParameters = field(default_factory=PassengerParameters)
-    duration: float = 10.0
+    duration: float = setting(10.0, unit="s", doc="simulated time per point")
     t_start: float = 1.0
     road_seed: int = 0
-    mode: str = "one-way"
+    mode: str = setting(
+        "one-way",
+        metavar="one-way|scene",
+        doc="one-way: the car's seat motion drives the passenger (the dissertation's way); "
+        "scene: car + seat + passenger in one two-way coupled model",
+    )
+
+    def __post_init__(self) -> None:
+        """An axis given as its option's text (``"10:40:5"``, ``"A,B"``) and a swept field
+        as ``"GROUP.FIELD=V1,V2"`` become their tuples (StudyInputError naming the option)."""
+        for f, s in settings(self):
+            text = getattr(self, f.name)
+            if isinstance(text, str) and f.name in _TEXT:
+                object.__setattr__(self, f.name, tuple(_TEXT[f.name](text, flag_of(f.name, s))))
+        fields = tuple(parse_field_sweep(v) if isinstance(v, str) else v for v in self.fields)
+        object.__setattr__(self, "fields", fields)
 
     def validate(self) -> SweepSpec:
         """Check every axis and value (StudyInputError / ParameterError say what is allowed)."""
@@ -728,6 +769,15 @@ def parse_range(text: str, what: str) -> list[float]:
         raise StudyInputError(
             f"{what} {text!r}: must be numbers (a,b,c or start:stop:step)"
         ) from None
+
+
+#: The parser of each axis given as its option's text (:meth:`SweepSpec.__post_init__`).
+_TEXT = {
+    "speed": parse_range,
+    "road": parse_values,
+    "seat": parse_values,
+    "backrest_deg": parse_range,
+}
 
 
 def parse_field_sweep(text: str) -> tuple[str, tuple[Any, ...]]:
