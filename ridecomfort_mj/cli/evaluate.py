@@ -9,10 +9,12 @@ from __future__ import annotations
 
 import sys
 
+from ridecomfort_mj import output
 from ridecomfort_mj.cli import _common
 from ridecomfort_mj.cli import options as opt
+from ridecomfort_mj.io import resultdir
 from ridecomfort_mj.metrics.iso2631_5 import SpinalHistory
-from ridecomfort_mj.studies.evaluation import DRIVE_SETTING, EvaluateConfig
+from ridecomfort_mj.studies import evaluation
 
 
 def register(subparsers) -> None:
@@ -25,38 +27,25 @@ def register(subparsers) -> None:
         "write evaluation.json plus figures to --out.",
     )
     p.add_argument("--out", required=True, metavar="DIR", help="output directory (created)")
-    opt.add_settings(p, EvaluateConfig)
-    opt.add_field(p, "drive", DRIVE_SETTING, False)
+    opt.add_settings(p, evaluation.EvaluateConfig)
+    opt.add_field(p, "drive", evaluation.DRIVE_SETTING, False)
     opt.add_settings(p, SpinalHistory, title="ISO 2631-5 exposure history (Annex C)")
     opt.add_settings(p, opt.ParameterChoice, only=(*opt.PASSENGER, "seat_params"))
     _common.add_force(p)
     p.set_defaults(func=run)
 
 
-def config(args) -> EvaluateConfig:
-    """The checked :class:`EvaluateConfig` of the command line (a bad option, history or
-    preset fails before any work)."""
-    history = opt.from_args(SpinalHistory, args).keywords()
+def run(args) -> int:
+    history = opt.from_args(SpinalHistory, args).keywords()  # bad options fail before any work
     drive = opt.choice(args).passenger_parameters() if args.drive else None
     label = str(args.passenger) if args.drive else None
-    return opt.from_args(
-        EvaluateConfig, args, spinal_history=history, drive=drive, passenger_label=label
-    )
-
-
-def run(args) -> int:
-    from ridecomfort_mj import output
-    from ridecomfort_mj.io import resultdir
-    from ridecomfort_mj.studies import evaluation
-
-    cfg = config(args)
+    given = {"spinal_history": history, "drive": drive, "passenger_label": label}
+    cfg = opt.from_args(evaluation.EvaluateConfig, args, **given)
     resultdir.check_out_dir(args.out, force=args.force)
     bar = _common.ProgressBar("evaluate --drive", unit=None) if args.drive else None
-    try:
-        result = evaluation.evaluate(cfg, progress=bar)
-    finally:
-        if bar is not None:
-            bar.close()
+    result = evaluation.evaluate(cfg, progress=bar)  # a failed run's bar: closed by cli.main
+    if bar is not None:
+        bar.close()
     for line in result.warning_lines:
         print(f"ridecomfort evaluate: warning: {line}", file=sys.stderr)
     written = output.write(

@@ -7,12 +7,13 @@ from __future__ import annotations
 
 import sys
 
+from ridecomfort_mj import output
 from ridecomfort_mj.cli import _common
 from ridecomfort_mj.cli.options import add_settings, from_args
+from ridecomfort_mj.io import resultdir
+from ridecomfort_mj.metrics import record_evaluation
 from ridecomfort_mj.metrics.iso2631_5 import SpinalHistory
-from ridecomfort_mj.studies.evaluation import EvaluateConfig
-
-RATING = ("exposure_hours", "method", "f_max", "strict", "plots")
+from ridecomfort_mj.studies import evaluation
 
 
 def register(subparsers) -> None:
@@ -26,20 +27,15 @@ def register(subparsers) -> None:
     )
     p.add_argument("file", metavar="FILE.csv", help="measured acceleration record")
     p.add_argument("--out", required=True, metavar="DIR", help="output directory (created)")
-    add_settings(p, EvaluateConfig, only=RATING)
+    add_settings(p, evaluation.EvaluateConfig, only=evaluation.RATING)
     add_settings(p, SpinalHistory, title="ISO 2631-5 exposure history (Annex C)")
     _common.add_force(p)
     p.set_defaults(func=run)
 
 
 def run(args) -> int:
-    from ridecomfort_mj import output
-    from ridecomfort_mj.io import resultdir
-    from ridecomfort_mj.metrics import record_evaluation
-    from ridecomfort_mj.studies import evaluation
-
     history = from_args(SpinalHistory, args).keywords()
-    cfg = from_args(EvaluateConfig, args, files=(args.file,), spinal_history=history)
+    cfg = from_args(evaluation.EvaluateConfig, args, files=(args.file,), spinal_history=history)
     record_evaluation.check_csv_file(args.file)
     resultdir.check_out_dir(args.out, force=args.force)
     result = evaluation.measure(args.file, **cfg.rating())

@@ -7,6 +7,7 @@ from __future__ import annotations
 import dataclasses
 from pathlib import Path
 
+from ridecomfort_mj import output
 from ridecomfort_mj.cli import _common
 from ridecomfort_mj.cli.options import add_settings, from_args
 from ridecomfort_mj.studies.presets import PresetsOptions
@@ -28,10 +29,7 @@ def register_study(sub) -> None:
 
 
 def run_presets(args) -> int:
-    from ridecomfort_mj import output
-
-    opts = from_args(PresetsOptions, args)
+    opts, cmd = from_args(PresetsOptions, args), _common.command_line()
     result = opts.run(progress=_common.ProgressBar("study presets", unit="passenger"))
-    result = dataclasses.replace(result, command=_common.command_line())
-    output.write(result, args.out, command=_common.command_line(), force=args.force)
+    output.write(dataclasses.replace(result, command=cmd), args.out, command=cmd, force=args.force)
     return 0

@@ -76,6 +76,11 @@ DRIVE_SETTING = Setting(
 )
 
 
+#: The fields of :class:`EvaluateConfig` that rate one record (``ridecomfort metrics``'s
+#: options; with ``spinal_history`` the keywords of :func:`measure`).
+RATING = ("exposure_hours", "method", "f_max", "strict", "plots")
+
+
 @dataclasses.dataclass(frozen=True)
 class EvaluateConfig:
     """What ``ridecomfort evaluate`` was asked (each field is the option of its name: its
@@ -192,8 +197,7 @@ class EvaluateConfig:
 
     def rating(self) -> dict[str, Any]:
         """The keywords of :func:`measure`: how a record is rated and what is written."""
-        names = ("exposure_hours", "method", "f_max", "spinal_history", "strict", "plots")
-        return {n: getattr(self, n) for n in names}
+        return {n: getattr(self, n) for n in (*RATING, "spinal_history")}
 
     def channel_map(self) -> records.ChannelMap:
         """The channel map of ``mapping``, ``units``, ``fs``."""
@@ -687,6 +691,7 @@ def measure(
 
 __all__ = [
     "DRIVE_SETTING",
+    "RATING",
     "EvaluateConfig",
     "EvaluationResult",
     "EvaluationTableResult",
