@@ -68,6 +68,7 @@ from __future__ import annotations
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -634,7 +635,7 @@ class SpinalHistory:
     def keywords(self) -> dict:
         """The keyword arguments of :func:`assess` (and :func:`risk_factor`), checked by
         :func:`risk_factor` (a ParameterError before any work)."""
-        kw = {
+        kw: dict[str, Any] = {
             "start_age": self.start_age,
             "years": self.years,
             "days_per_year": self.days_per_year,

@@ -42,7 +42,7 @@ from ridecomfort_mj.passenger.model import neck_setting
 from ridecomfort_mj.plotting import evaluation as evaluation_plots
 from ridecomfort_mj.plotting import metrics as metrics_plots
 from ridecomfort_mj.results import Result, side, value
-from ridecomfort_mj.settings import Setting, setting
+from ridecomfort_mj.settings import Setting, check, setting
 
 clean_json = record_evaluation.clean_json
 
@@ -499,7 +499,7 @@ def evaluate(cfg: EvaluateConfig, *, progress=None) -> EvaluationResult | Evalua
         A record that cannot be read or mapped, bad options, or (with ``strict``) a
         plausibility warning.
     """
-    recs = read_records(cfg)
+    recs = read_records(check(cfg))
     if len(cfg.files) == 1:
         path = cfg.files[0]
         return evaluate_one(cfg, path, *recs[path], progress=progress)
@@ -635,6 +635,8 @@ def measure(
         A file that cannot be read as a record, bad options, or (with `strict`) a
         plausibility warning.
     """
+    rating: dict[str, Any] = {"exposure_hours": exposure_hours, "method": method, "f_max": f_max}
+    check(EvaluateConfig(files=(os.fspath(path),), **rating))  # the options' ranges and choices
     record_evaluation.check_csv_file(path)
     kw: dict[str, Any] = dict(
         exposure_duration=exposure_hours * 3600.0,

@@ -772,7 +772,7 @@ def parse_range(text: str, what: str) -> list[float]:
 
 
 #: The parser of each axis given as its option's text (:meth:`SweepSpec.__post_init__`).
-_TEXT = {
+_TEXT: dict[str, Callable[[str, str], list]] = {
     "speed": parse_range,
     "road": parse_values,
     "seat": parse_values,
