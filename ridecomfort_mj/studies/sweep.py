@@ -141,12 +141,17 @@ class SweepSpec:
 
     speed: tuple[float, ...] = setting((25.0,), unit="m/s", doc="speeds: a,b,c or start:stop:step")
     road: tuple[str, ...] = setting(
-        ("A",), flag="--roads", old="--road", doc="ISO 8608 classes, comma-separated (A..H)"
+        ("A",),
+        flag="--roads",
+        old="--road",
+        metavar="ROADS",
+        doc="ISO 8608 classes, comma-separated (A..H)",
     )
     seat: tuple[str, ...] = setting(("rr",), doc="seat positions, comma-separated (fl, fr, rl, rr)")
     backrest_deg: tuple[float, ...] = setting(
         (0.0,),
         flag="--backrest",
+        metavar="BACKREST",
         unit="deg",
         doc="backrest angles (-10..45): a,b or start:stop:step",
     )
