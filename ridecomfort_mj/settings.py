@@ -143,7 +143,9 @@ class Setting:
     def help(self, default: Any) -> str:
         """The option's help: the doc, the unit in brackets and the default."""
         text = self.doc + (f" [{self.unit}]" if self.unit else "")
-        if self.show_default and default not in (None, False, True, "", ()):
+        if self.show_default and not (
+            default is None or isinstance(default, bool) or default in ("", ())
+        ):
             shown = ",".join(map(str, default)) if isinstance(default, tuple) else default
             text += f" (default {shown:g})" if isinstance(shown, float) else f" (default {shown})"
         return text

@@ -69,7 +69,8 @@ class Formatter(argparse.ArgumentDefaultsHelpFormatter):
 
     def _get_help_string(self, action):
         text = action.help or ""
-        if "default" in text or action.default in (None, False, True, "", [], argparse.SUPPRESS):
+        none = action.default is None or isinstance(action.default, bool)
+        if "default" in text or none or action.default in ("", [], argparse.SUPPRESS):
             return text
         return super()._get_help_string(action)
 
