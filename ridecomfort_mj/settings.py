@@ -201,6 +201,17 @@ def check(obj: Any, *, flags: bool = False) -> Any:
     return obj
 
 
+def parse_texts(obj: Any) -> None:
+    """Read each :func:`setting` field of frozen dataclass instance `obj` given as text (a
+    command line's value) with its setting's ``parse``: for a configuration's
+    ``__post_init__``, so the Python API takes the same text the options do. A bad text
+    is a ParameterError naming the option."""
+    for f, s in settings(obj):
+        v = getattr(obj, f.name)
+        if s.parse is not None and isinstance(v, str):
+            object.__setattr__(obj, f.name, s.parse(v, flag_of(f.name, s)))
+
+
 def describe(cls: Any) -> dict[str, str]:
     """Field name -> its help text (doc, unit, default): the documentation of `cls`."""
     return {f.name: s.help(default_of(f)) for f, s in settings(cls)}

@@ -422,7 +422,7 @@ def test_study_options_parse_text_and_name_the_option():
         (lambda: CS.ComfortSweepOptions(rhos="1,nan"), "--rhos must be >= 0 s^4/m^2 each"),
         (lambda: C.ControlOptions(comfort_weights="seat_z=1"), "needs --design comfort"),
         (lambda: C.ControlOptions(road="Q"), "--road must be one of A, B, C"),
-        (lambda: C.ControlOptions(seed="x"), "--seed must be an integer, got 'x'"),
+        (lambda: C.ControlOptions(seed="x"), "--seed must be a finite number >= 0, got 'x'"),
     ]:
         with pytest.raises(ParameterError, match=re.escape(match)):
             make()

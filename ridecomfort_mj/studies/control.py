@@ -12,7 +12,7 @@ observer-based LQR in the loop (:func:`ridecomfort_mj.control.run_closed_loop`).
 * :func:`limits_study` — force limits and push-only actuators (Section 5.10).
 * :func:`linear_vs_nonlinear` — Fig. 40: linear subsystem vs nonlinear model.
 * :class:`RideOptions` — a study's ride and observer as a command's options give them;
-  :func:`number_list` and :func:`parse_texts` read the options given as text.
+  :func:`number_list` reads a comma list given as text.
 """
 
 from __future__ import annotations
@@ -23,9 +23,9 @@ import json
 import math
 import os
 import time
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import Any, ClassVar
+from typing import Any
 
 import control as ct
 import numpy as np
@@ -37,7 +37,7 @@ from ridecomfort_mj import road as road_mod
 from ridecomfort_mj.errors import ParameterError
 from ridecomfort_mj.passenger.parameters import PassengerParameters
 from ridecomfort_mj.progress import ProgressCallback, Stages
-from ridecomfort_mj.settings import Setting, flag_of, setting, settings
+from ridecomfort_mj.settings import Setting, parse_texts, setting
 from ridecomfort_mj.settings import check as check_settings
 from ridecomfort_mj.studies import runner
 from ridecomfort_mj.studies.benchmark import closed_loop_benchmark  # noqa: F401  (moved there)
@@ -164,30 +164,13 @@ def numbers(**rule) -> Callable[[str, str], tuple[float, ...]]:
     return functools.partial(number_list, **rule)
 
 
-def parse_texts(obj: Any, parsers: Mapping[str, Callable[[str, str], Any]]) -> None:
-    """Set each field of frozen dataclass `obj` named in `parsers` whose value is text (as a
-    command line gives it) to ``parse(text, flag)``: the value it stands for, or a
-    ParameterError naming the option."""
-    for f, s in settings(obj):
-        v = getattr(obj, f.name)
-        if f.name in parsers and isinstance(v, str):
-            object.__setattr__(obj, f.name, parsers[f.name](v, flag_of(f.name, s)))
-
-
-def _integer(text: str, flag: str) -> int:
-    try:
-        return int(text)
-    except ValueError:
-        raise ParameterError(f"{flag} must be an integer, got {text!r}") from None
-
-
 @dataclass(frozen=True)
 class RideOptions:
     """The ride of an active-seat study and its observer, as a command's options give them
     (each field is the option of its name; an error names the option).
 
     The road's name is made canonical (``"b"`` -> ``"B"``); a field given as text (the
-    command line's) is read by its parser in :attr:`parsers`.
+    command line's) is read by its setting's ``parse`` (``settings.parse_texts``).
 
     Examples
     --------
@@ -202,7 +185,7 @@ class RideOptions:
     road: str = setting("A", doc="ISO 8608 class A..H or 'bump'")
     duration: float = setting(10.0, unit="s", lo=0.0, lo_open=True, doc="simulated time")
     speed: float = setting(SPEED, unit="m/s", lo=0.0, lo_open=True, doc="car speed")
-    seed: int = setting(0, old="--road-seed", doc="random-road seed")
+    seed: int = setting(0, lo=0, old="--road-seed", doc="random-road seed")
     observer: str = setting(
         "spec",
         choices=ctl.OBSERVERS,
@@ -211,11 +194,8 @@ class RideOptions:
         "(accelerometer + rate gyro)",
     )
 
-    #: Field -> ``parse(text, flag)`` of its value given as text.
-    parsers: ClassVar[dict[str, Callable[[str, str], Any]]] = {"seed": _integer}
-
     def __post_init__(self) -> None:
-        parse_texts(self, self.parsers)
+        parse_texts(self)
         check_settings(self, flags=True)
         object.__setattr__(self, "road", road_mod.road_name(self.road, what="--road"))
 

@@ -24,7 +24,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any, ClassVar
 
@@ -557,6 +557,7 @@ class ControlOptions(S.RideOptions):
         metavar="seat_z=RHO,seat_x=RHO,head_z=RHO",
         doc="comfort weights rho [s^4/m^2] per channel (default: the recommended design of "
         "docs/control.md); only with --design comfort",
+        parse=comfort_weights_text,
     )
     crossover_delay: bool = setting(
         True,
@@ -568,11 +569,6 @@ class ControlOptions(S.RideOptions):
         flag="--no-effort-budget",
         doc="skip the design chosen from the effort budget (one-way mode only)",
     )
-
-    parsers: ClassVar[dict[str, Callable[[str, str], Any]]] = {
-        **S.RideOptions.parsers,
-        "comfort_weights": comfort_weights_text,
-    }
 
     def __post_init__(self) -> None:
         super().__post_init__()
@@ -875,23 +871,23 @@ class ActuatorOptions(S.RideOptions):
     """
 
     delays_ms: tuple[float, ...] | None = setting(
-        None, unit="ms", doc="comma-separated delays (default: the study's sweep)"
+        None,
+        unit="ms",
+        doc="comma-separated delays (default: the study's sweep)",
+        parse=S.numbers(lo=0.0, unit="ms"),
     )
     pade_delays_ms: tuple[float, ...] | None = setting(
         None,
         unit="ms",
         doc="comma-separated first-order Pade delays (default: the study's sweep, to 300 ms)",
+        parse=S.numbers(lo=0.0, unit="ms"),
     )
     bandwidths_hz: tuple[float, ...] | None = setting(
-        None, unit="Hz", doc="comma-separated break frequencies (default: the study's sweep)"
+        None,
+        unit="Hz",
+        doc="comma-separated break frequencies (default: the study's sweep)",
+        parse=S.numbers(lo=0.0, lo_open=True, unit="Hz"),
     )
-
-    parsers: ClassVar[dict[str, Callable[[str, str], Any]]] = {
-        **S.RideOptions.parsers,
-        "delays_ms": S.numbers(lo=0.0, unit="ms"),
-        "pade_delays_ms": S.numbers(lo=0.0, unit="ms"),
-        "bandwidths_hz": S.numbers(lo=0.0, lo_open=True, unit="Hz"),
-    }
 
     def keywords(self) -> dict[str, Any]:
         """The keywords of :func:`actuator` (delays in s)."""
@@ -1092,12 +1088,8 @@ class BackrestOptions(S.RideOptions):
         metavar="ANGLES",
         unit="deg",
         doc="comma-separated backrest angles",
+        parse=S.numbers(lo=-10.0, hi=45.0, unit="deg"),
     )
-
-    parsers: ClassVar[dict[str, Callable[[str, str], Any]]] = {
-        **S.RideOptions.parsers,
-        "angles_deg": S.numbers(lo=-10.0, hi=45.0, unit="deg"),
-    }
 
     def keywords(self) -> dict[str, Any]:
         """The keywords of :func:`backrest`."""
@@ -1164,13 +1156,12 @@ class LimitsOptions(S.RideOptions):
     """
 
     limits_n: tuple[float, ...] = setting(
-        (50.0, 20.0, 10.0, 5.0), flag="--limits-n", unit="N", doc="comma-separated force limits"
+        (50.0, 20.0, 10.0, 5.0),
+        flag="--limits-n",
+        unit="N",
+        doc="comma-separated force limits",
+        parse=S.numbers(lo=0.0, lo_open=True, unit="N"),
     )
-
-    parsers: ClassVar[dict[str, Callable[[str, str], Any]]] = {
-        **S.RideOptions.parsers,
-        "limits_n": S.numbers(lo=0.0, lo_open=True, unit="N"),
-    }
 
     def keywords(self) -> dict[str, Any]:
         """The keywords of :func:`limits`."""

@@ -36,7 +36,7 @@ from ridecomfort_mj.passenger.parameters import PassengerParameters, preset_name
 from ridecomfort_mj.plotting import sweeps as plots
 from ridecomfort_mj.progress import ProgressCallback
 from ridecomfort_mj.results import Result, value
-from ridecomfort_mj.settings import setting
+from ridecomfort_mj.settings import parse_texts, setting
 from ridecomfort_mj.studies import control as S
 
 #: The sweeps: name -> (its function in studies.control, the swept row key, the legend's
@@ -362,22 +362,17 @@ class RSweepOptions(SweepOptions):
 
     road: str = setting("A", flag="", doc="the road the car rides: the first of --roads")
     roads: tuple[str, ...] = setting(
-        ("A", "B", "C", "bump"), doc="comma-separated roads (A..H, bump)"
+        ("A", "B", "C", "bump"), doc="comma-separated roads (A..H, bump)", parse=_roads
     )
     R_values: tuple[float, ...] = setting(
         (1e-6, 3e-6, 1e-5, 3e-5, 1e-4, 3e-4, 1e-3, 3e-3, 1e-2),
         unit="1/N^2",
         doc="comma-separated R",
+        parse=S.numbers(lo=0.0, lo_open=True, unit="1/N^2"),
     )
 
-    parsers: ClassVar[Parsers] = {
-        **S.RideOptions.parsers,
-        "roads": _roads,
-        "R_values": S.numbers(lo=0.0, lo_open=True, unit="1/N^2"),
-    }
-
     def __post_init__(self) -> None:
-        S.parse_texts(self, self.parsers)
+        parse_texts(self)
         object.__setattr__(self, "road", self.roads[0])
         super().__post_init__()
 
@@ -393,13 +388,11 @@ class PreloadSweepOptions(SweepOptions):
     swept: ClassVar[str] = "preloads_n"
 
     preloads_n: tuple[float, ...] = setting(
-        (5.0, 20.0, 50.0, 100.0), unit="N", doc="comma-separated preloads"
+        (5.0, 20.0, 50.0, 100.0),
+        unit="N",
+        doc="comma-separated preloads",
+        parse=S.numbers(lo=0.0, lo_open=True, unit="N"),
     )
-
-    parsers: ClassVar[Parsers] = {
-        **S.RideOptions.parsers,
-        "preloads_n": S.numbers(lo=0.0, lo_open=True, unit="N"),
-    }
 
 
 @dataclass(frozen=True)
@@ -413,12 +406,8 @@ class ComfortSweepOptions(SweepOptions):
         (0.0, 0.03, 0.1, 0.2, 0.3, 0.5, 1.0, 2.0, 3.0),
         unit="s^4/m^2",
         doc="comma-separated comfort weights rho on every channel (0 = ARC design)",
+        parse=S.numbers(lo=0.0, unit="s^4/m^2"),
     )
-
-    parsers: ClassVar[Parsers] = {
-        **S.RideOptions.parsers,
-        "rhos": S.numbers(lo=0.0, unit="s^4/m^2"),
-    }
 
 
 #: Command -> the options of its sweep.

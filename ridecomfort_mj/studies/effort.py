@@ -46,7 +46,7 @@ from ridecomfort_mj.plotting import effort as plots
 from ridecomfort_mj.progress import ProgressCallback, Stages, check
 from ridecomfort_mj.results import Result, value
 from ridecomfort_mj.settings import check as check_settings
-from ridecomfort_mj.settings import setting
+from ridecomfort_mj.settings import parse_texts, setting
 from ridecomfort_mj.studies import control as S
 
 DEFAULT_PEAK_FORCE_N = 30.0
@@ -1106,9 +1106,13 @@ class SweepEffortOptions:
         tuple(dict.fromkeys((psg.DEFAULT_PRESET, psg.LEGACY_PRESET))),
         metavar="PRESET[,PRESET...]",
         doc="comma-separated passenger presets (docs/passenger.md, 'Presets')",
+        parse=_names,
     )
     R_values: tuple[float, ...] = setting(
-        DEFAULT_SWEEP_R, unit="1/N^2", doc="comma-separated control weights R"
+        DEFAULT_SWEEP_R,
+        unit="1/N^2",
+        doc="comma-separated control weights R",
+        parse=S.numbers(lo=0.0, lo_open=True, unit="1/N^2"),
     )
     duration: float = setting(
         10.0, unit="s", lo=0.0, lo_open=True, hi=1e4, doc="reference road duration"
@@ -1135,14 +1139,8 @@ class SweepEffortOptions:
         "(accelerometer + rate gyro)",
     )
 
-    #: Field -> ``parse(text, flag)`` of its value given as text.
-    parsers: ClassVar[dict] = {
-        "passenger": _names,
-        "R_values": S.numbers(lo=0.0, lo_open=True, unit="1/N^2"),
-    }
-
     def __post_init__(self) -> None:
-        S.parse_texts(self, self.parsers)
+        parse_texts(self)
         check_settings(self, flags=True)
 
     def keywords(self) -> dict[str, Any]:

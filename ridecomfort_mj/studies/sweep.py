@@ -48,7 +48,7 @@ from ridecomfort_mj.parameter_files import apply_values, to_si
 from ridecomfort_mj.passenger.parameters import DEG, PassengerParameters, Seat
 from ridecomfort_mj.plotting import sweeps as plots
 from ridecomfort_mj.results import Result, value
-from ridecomfort_mj.settings import flag_of, setting, settings
+from ridecomfort_mj.settings import parse_texts, setting
 from ridecomfort_mj.studies import runner
 from ridecomfort_mj.vehicle.parameters import VehicleParameters
 
@@ -139,21 +139,29 @@ class SweepSpec:
     ((10.0, 15.0, 20.0), ('A', 'B'), (('vehicle.total_mass', (1200.0,)),))
     """
 
-    speed: tuple[float, ...] = setting((25.0,), unit="m/s", doc="speeds: a,b,c or start:stop:step")
+    speed: tuple[float, ...] = setting(
+        (25.0,), unit="m/s", doc="speeds: a,b,c or start:stop:step", parse=lambda t, f: _range(t, f)
+    )
     road: tuple[str, ...] = setting(
         ("A",),
         flag="--roads",
         old="--road",
         metavar="ROADS",
         doc="ISO 8608 classes, comma-separated (A..H)",
+        parse=lambda t, f: _values(t, f),
     )
-    seat: tuple[str, ...] = setting(("rr",), doc="seat positions, comma-separated (fl, fr, rl, rr)")
+    seat: tuple[str, ...] = setting(
+        ("rr",),
+        doc="seat positions, comma-separated (fl, fr, rl, rr)",
+        parse=lambda t, f: _values(t, f),
+    )
     backrest_deg: tuple[float, ...] = setting(
         (0.0,),
         flag="--backrest",
         metavar="BACKREST",
         unit="deg",
         doc="backrest angles (-10..45): a,b or start:stop:step",
+        parse=lambda t, f: _range(t, f),
     )
     fields: tuple[tuple[str, tuple[Any, ...]], ...] = setting(
         (),
@@ -181,10 +189,7 @@ class SweepSpec:
     def __post_init__(self) -> None:
         """An axis given as its option's text (``"10:40:5"``, ``"A,B"``) and a swept field
         as ``"GROUP.FIELD=V1,V2"`` become their tuples (StudyInputError naming the option)."""
-        for f, s in settings(self):
-            text = getattr(self, f.name)
-            if isinstance(text, str) and f.name in _TEXT:
-                object.__setattr__(self, f.name, tuple(_TEXT[f.name](text, flag_of(f.name, s))))
+        parse_texts(self)
         fields = tuple(parse_field_sweep(v) if isinstance(v, str) else v for v in self.fields)
         object.__setattr__(self, "fields", fields)
 
@@ -776,13 +781,12 @@ def parse_range(text: str, what: str) -> list[float]:
         ) from None
 
 
-#: The parser of each axis given as its option's text (:meth:`SweepSpec.__post_init__`).
-_TEXT: dict[str, Callable[[str, str], list]] = {
-    "speed": parse_range,
-    "road": parse_values,
-    "seat": parse_values,
-    "backrest_deg": parse_range,
-}
+def _range(text: str, flag: str) -> tuple:
+    return tuple(parse_range(text, flag))
+
+
+def _values(text: str, flag: str) -> tuple:
+    return tuple(parse_values(text, flag))
 
 
 def parse_field_sweep(text: str) -> tuple[str, tuple[Any, ...]]:
