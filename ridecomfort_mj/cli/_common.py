@@ -1,14 +1,12 @@
-"""What every command shares: the command line being run, option checks, the result folder.
+"""What every command shares: the command line being run, ``--force`` and the result folder.
 
-Checks run before any computing, so a bad option costs nothing: :func:`number` checks that
-a numeric option is finite and inside its range and names the option, its value and
-what is allowed; :func:`out_folder` stages ``--out`` as one unit
+An option's range and choices are checked by its setting (:mod:`ridecomfort_mj.settings`)
+before any computing; :func:`out_folder` stages ``--out`` as one unit
 (:func:`ridecomfort_mj.io.resultdir.result_folder`).
 """
 
 from __future__ import annotations
 
-import math
 import sys
 
 from ridecomfort_mj.errors import ParameterError
@@ -22,46 +20,6 @@ COMMAND_LINE: list[str] = []
 def command_line() -> list[str]:
     """The producing command, for manifests: ``["ridecomfort", "simulate", ...]``."""
     return list(COMMAND_LINE) if COMMAND_LINE else ["ridecomfort", *sys.argv[1:]]
-
-
-def number(
-    name: str,
-    value,
-    *,
-    lo: float | None = None,
-    hi: float | None = None,
-    lo_open: bool = False,
-    unit: str = "",
-    allow_none: bool = False,
-):
-    """Check that option ``--name`` is finite and within [lo, hi] (``lo_open``: > lo).
-
-    Raises
-    ------
-    ParameterError
-        ``--f-max must be a finite number > 0 Hz, got nan``.
-    """
-    if value is None and allow_none:
-        return value
-    opt = "--" + name.replace("_", "-")
-    u = f" {unit}" if unit else ""
-    rng = []
-    if lo is not None:
-        rng.append(f"{'>' if lo_open else '>='} {lo:g}{u}")
-    if hi is not None:
-        rng.append(f"<= {hi:g}{u}")
-    allowed = f"a finite number {' and '.join(rng)}" if rng else "a finite number"
-    try:
-        v = float(value)
-    except (TypeError, ValueError):
-        raise ParameterError(f"{opt} must be {allowed}, got {value!r}") from None
-    if (
-        not math.isfinite(v)
-        or (lo is not None and (v <= lo if lo_open else v < lo))
-        or (hi is not None and v > hi)
-    ):
-        raise ParameterError(f"{opt} must be {allowed}, got {value!r}")
-    return value
 
 
 def needs_action(command: str, actions, what: str):

@@ -20,7 +20,6 @@ from typing import Any
 
 from ridecomfort_mj.cli import _common
 from ridecomfort_mj.parameter_files import ParameterChoice, is_parameter_file  # noqa: F401
-from ridecomfort_mj.passenger.model import DEFAULT_NECK_READING, NECK_SETTING
 
 #: The passenger options of :class:`ParameterChoice` and its parameter-file options.
 PASSENGER = ("passenger", "lumbar_preload", "lumbar_actuation", "step_rule")
@@ -58,21 +57,12 @@ def vehicle_from_args(args):
     return choice(args).vehicle_parameters()
 
 
-def seat_from_args(args):
-    return choice(args).seat()
-
-
 def copy_param_files(args, out, **used) -> dict:
     return choice(args).copy_into(out, **used)
 
 
 def study_parameter_specs(args):
     return choice(args).study_specs()
-
-
-def add_neck_argument(parser) -> None:
-    """``--neck-deflection interface|joint`` (ARC's neck terms and the neck outputs)."""
-    add_field(parser, "neck_deflection", NECK_SETTING, DEFAULT_NECK_READING)
 
 
 def add_executor_options(parser, *, what: str = "runs") -> None:
@@ -132,20 +122,6 @@ def old_spelling(parser, old: str, new: str, dest: str, **kw) -> None:
         help=argparse.SUPPRESS,
         **kw,
     )
-
-
-def add_road_argument(
-    parser, default: str = "A", *, many: bool = False, help: str = "", old: str | None = None
-) -> None:
-    """``--road NAME`` (one road) or ``--roads A,B,...`` (several; `many`), names of
-    :data:`ridecomfort_mj.road.ROADS`; `old`: the former spelling, hidden for one release."""
-    flag, dest = ("--roads", "roads") if many else ("--road", "road")
-    text = help or (
-        "comma-separated roads (A..H, bump)" if many else "ISO 8608 class A..H or 'bump'"
-    )
-    parser.add_argument(flag, default=default, help=text)
-    if old:
-        old_spelling(parser, old, flag, dest)
 
 
 def add_seed_argument(parser, help: str = "random-road seed (default 0)") -> None:
