@@ -122,6 +122,10 @@ class Setting:
             return
         if self.lo is None and self.hi is None:
             return
+        if isinstance(value, (tuple, list)):  # a list option: every value in the range
+            for v in value:
+                self.check(name, v)
+            return
         if isinstance(value, bool):
             raise ParameterError(f"{name} must be {self.allowed()}, got {value!r}")
         try:
@@ -139,7 +143,9 @@ class Setting:
     def help(self, default: Any) -> str:
         """The option's help: the doc, the unit in brackets and the default."""
         text = self.doc + (f" [{self.unit}]" if self.unit else "")
-        if self.show_default and default not in (None, False, True, "", ()):
+        if self.show_default and not (
+            default is None or isinstance(default, bool) or default in ("", ())
+        ):
             shown = ",".join(map(str, default)) if isinstance(default, tuple) else default
             text += f" (default {shown:g})" if isinstance(shown, float) else f" (default {shown})"
         return text
@@ -193,6 +199,17 @@ def check(obj: Any, *, flags: bool = False) -> Any:
     for f, s in settings(obj):
         s.check(flag_of(f.name, s) if flags else f.name, getattr(obj, f.name))
     return obj
+
+
+def parse_texts(obj: Any) -> None:
+    """Read each :func:`setting` field of frozen dataclass instance `obj` given as text (a
+    command line's value) with its setting's ``parse``: for a configuration's
+    ``__post_init__``, so the Python API takes the same text the options do. A bad text
+    is a ParameterError naming the option."""
+    for f, s in settings(obj):
+        v = getattr(obj, f.name)
+        if s.parse is not None and isinstance(v, str):
+            object.__setattr__(obj, f.name, s.parse(v, flag_of(f.name, s)))
 
 
 def describe(cls: Any) -> dict[str, str]:

@@ -45,7 +45,7 @@ def test_bad_arguments_exit_2_with_a_one_line_reason(capsys):
     assert e.value.code == 2
     assert main(["bench", "--duration", "-1", "--out", "/tmp/x"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
-    assert err[-1].startswith("ridecomfort bench: error: --duration must be > 0")
+    assert err[-1].startswith("ridecomfort bench: error: --duration must be a finite number > 0")
 
 
 def test_command_registry_matches_every_command_module():
@@ -298,15 +298,15 @@ def test_flags_are_aligned_and_old_spellings_still_work(capsys):
 
     parser = build_parser()
     a = parser.parse_args(["sweep", "--road-seed", "3", "--road", "A,B", "--out", "x"])
-    assert a.seed == 3 and a.roads == "A,B"
+    assert a.seed == 3 and a.road == "A,B"
     err = capsys.readouterr().err
     assert "--road-seed is now --seed" in err and "--road is now --roads" in err
     a = parser.parse_args(["study", "weights", "--road-class", "C", "--no-plot", "--out", "x"])
-    assert a.road == "C" and a.no_plots is True
+    assert a.road_class == "C" and a.no_plots is True
     a = parser.parse_args(["study", "weights", "--out", "x"])
-    assert a.road == "B" and a.no_plots is False and a.seed == 0
+    assert a.road_class == "B" and a.no_plots is False and a.seed == 0
     a = parser.parse_args(["study", "standards", "--road", "D", "--out", "x"])
-    assert a.road == "D"
+    assert a.road_class == "D"
     for argv in (["sweep", "--help"], ["study", "weights", "--help"]):
         with pytest.raises(SystemExit):
             parser.parse_args(argv)

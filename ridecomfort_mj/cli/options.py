@@ -15,13 +15,11 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import functools
 import sys
 from typing import Any
 
 from ridecomfort_mj.cli import _common
 from ridecomfort_mj.parameter_files import ParameterChoice, is_parameter_file  # noqa: F401
-from ridecomfort_mj.passenger.model import DEFAULT_NECK_READING, NECK_SETTING
 
 #: The passenger options of :class:`ParameterChoice` and its parameter-file options.
 PASSENGER = ("passenger", "lumbar_preload", "lumbar_actuation", "step_rule")
@@ -59,21 +57,12 @@ def vehicle_from_args(args):
     return choice(args).vehicle_parameters()
 
 
-def seat_from_args(args):
-    return choice(args).seat()
-
-
 def copy_param_files(args, out, **used) -> dict:
     return choice(args).copy_into(out, **used)
 
 
 def study_parameter_specs(args):
     return choice(args).study_specs()
-
-
-def add_neck_argument(parser) -> None:
-    """``--neck-deflection interface|joint`` (ARC's neck terms and the neck outputs)."""
-    add_field(parser, "neck_deflection", NECK_SETTING, DEFAULT_NECK_READING)
 
 
 def add_executor_options(parser, *, what: str = "runs") -> None:
@@ -133,20 +122,6 @@ def old_spelling(parser, old: str, new: str, dest: str, **kw) -> None:
         help=argparse.SUPPRESS,
         **kw,
     )
-
-
-def add_road_argument(
-    parser, default: str = "A", *, many: bool = False, help: str = "", old: str | None = None
-) -> None:
-    """``--road NAME`` (one road) or ``--roads A,B,...`` (several; `many`), names of
-    :data:`ridecomfort_mj.road.ROADS`; `old`: the former spelling, hidden for one release."""
-    flag, dest = ("--roads", "roads") if many else ("--road", "road")
-    text = help or (
-        "comma-separated roads (A..H, bump)" if many else "ISO 8608 class A..H or 'bump'"
-    )
-    parser.add_argument(flag, default=default, help=text)
-    if old:
-        old_spelling(parser, old, flag, dest)
 
 
 def add_seed_argument(parser, help: str = "random-road seed (default 0)") -> None:
@@ -216,18 +191,18 @@ def add_field(parser, name: str, s, default: Any = None, *, old_into=None) -> No
         if s.kind is None and default is None and (s.lo is not None or s.hi is not None):
             kind = float
         if s.parse is not None:
-            kind = functools.partial(_parsed, s.parse, flag)
+            kind = str  # parsed in from_args: argparse would swallow the parse's error
         kw.update(default=default, type=kind, nargs=s.nargs, choices=s.choices)
     if flag.startswith("-"):
         kw["dest"] = name
     parser.add_argument(flag, **{k: v for k, v in kw.items() if v is not None})
     if s.old:
-        kind_kw = {"nargs": 0, "const": not default} if isinstance(default, bool) else {}
+        kind_kw = (
+            {"nargs": 0, "const": not default}
+            if isinstance(default, bool)
+            else {"type": kw.get("type")}
+        )
         old_spelling(old_into or parser, s.old, flag, name, **kind_kw)
-
-
-def _parsed(parse, flag: str, text: str):
-    return parse(text, flag)
 
 
 def from_args(cls, args, **given):
@@ -236,6 +211,9 @@ def from_args(cls, args, **given):
     from ridecomfort_mj import settings as S
 
     values = {f.name: getattr(args, f.name) for f, _ in S.settings(cls) if hasattr(args, f.name)}
+    for f, s in S.settings(cls):
+        if s.parse is not None and isinstance(values.get(f.name), str):
+            values[f.name] = s.parse(values[f.name], S.flag_of(f.name, s))
     for f in dataclasses.fields(cls):
         if f.name in values and isinstance(values[f.name], list):
             values[f.name] = tuple(values[f.name])

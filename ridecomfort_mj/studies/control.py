@@ -11,6 +11,8 @@ observer-based LQR in the loop (:func:`ridecomfort_mj.control.run_closed_loop`).
 * :func:`backrest_sweep` — β sweep with a new equilibrium, linearization and design per β.
 * :func:`limits_study` — force limits and push-only actuators (Section 5.10).
 * :func:`linear_vs_nonlinear` — Fig. 40: linear subsystem vs nonlinear model.
+* :class:`RideOptions` — a study's ride and observer as a command's options give them;
+  :func:`number_list` reads a comma list given as text.
 """
 
 from __future__ import annotations
@@ -21,7 +23,7 @@ import json
 import math
 import os
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -35,8 +37,10 @@ from ridecomfort_mj import road as road_mod
 from ridecomfort_mj.errors import ParameterError
 from ridecomfort_mj.passenger.parameters import PassengerParameters
 from ridecomfort_mj.progress import ProgressCallback, Stages
-from ridecomfort_mj.studies import benchmark, runner
-from ridecomfort_mj.studies.transmissibility import RoughRide, rough_ride_input
+from ridecomfort_mj.settings import Setting, parse_texts, setting
+from ridecomfort_mj.settings import check as check_settings
+from ridecomfort_mj.studies import runner
+from ridecomfort_mj.studies.benchmark import closed_loop_benchmark  # noqa: F401  (moved there)
 
 SEAT = "rr"
 """Section 5.4: the passenger sits in the rear right seat."""
@@ -93,6 +97,117 @@ class Execution:
     workers: int | None = None
     scheduler: str | None = None
     progress: ProgressCallback | None = None
+
+
+# ---------------------------------------------------------------------------------------
+# the options of the active-seat studies, as a command gives them
+# ---------------------------------------------------------------------------------------
+
+
+def number_list(
+    text: str,
+    flag: str,
+    *,
+    lo: float | None = None,
+    hi: float | None = None,
+    lo_open: bool = False,
+    unit: str = "",
+) -> tuple[float, ...]:
+    """The numbers of comma-separated option `text`, each in the range `lo`..`hi`.
+
+    Parameters
+    ----------
+    text : str
+        What the user wrote (``"0,10,20"``).
+    flag : str
+        The option named in the error.
+    lo, hi, lo_open, unit
+        The allowed range of each number, as :class:`~ridecomfort_mj.settings.Setting`'s.
+
+    Returns
+    -------
+    tuple of float
+
+    Raises
+    ------
+    ParameterError
+        Not numbers, none, or one out of the range (one line naming `flag`).
+
+    Examples
+    --------
+    >>> number_list("0, 10,20", "--angles")
+    (0.0, 10.0, 20.0)
+    >>> number_list("1e-4,-1", "--R-values", lo=0.0, lo_open=True, unit="1/N^2")
+    Traceback (most recent call last):
+    ...
+    ridecomfort_mj.errors.ParameterError: --R-values must be > 0 1/N^2 each, got -1
+    """
+    try:
+        values = tuple(float(v) for v in str(text).split(",") if v.strip())
+    except ValueError:
+        values = ()
+    if not values:
+        raise ParameterError(f"{flag} must be comma-separated numbers, got {text!r}")
+    rule = Setting(doc="", lo=lo, hi=hi, lo_open=lo_open, unit=unit)
+    for v in values:
+        try:
+            rule.check(flag, v)
+        except ParameterError:
+            allowed = rule.allowed().removeprefix("a finite number ")
+            raise ParameterError(f"{flag} must be {allowed} each, got {v:g}") from None
+    return values
+
+
+def numbers(**rule) -> Callable[[str, str], tuple[float, ...]]:
+    """The ``parse(text, flag)`` of a comma list whose numbers keep `rule` (the keywords of
+    :func:`number_list`: lo, hi, lo_open, unit)."""
+    return functools.partial(number_list, **rule)
+
+
+@dataclass(frozen=True)
+class RideOptions:
+    """The ride of an active-seat study and its observer, as a command's options give them
+    (each field is the option of its name; an error names the option).
+
+    The road's name is made canonical (``"b"`` -> ``"B"``); a field given as text (the
+    command line's) is read by its setting's ``parse`` (``settings.parse_texts``).
+
+    Examples
+    --------
+    >>> RideOptions(road="b", duration=2.0).road
+    'B'
+    >>> RideOptions(duration=0.0)
+    Traceback (most recent call last):
+    ...
+    ridecomfort_mj.errors.ParameterError: --duration must be a finite number > 0 s, got 0.0
+    """
+
+    road: str = setting("A", doc="ISO 8608 class A..H or 'bump'")
+    duration: float = setting(10.0, unit="s", lo=0.0, lo_open=True, doc="simulated time")
+    speed: float = setting(SPEED, unit="m/s", lo=0.0, lo_open=True, doc="car speed")
+    seed: int = setting(0, lo=0, old="--road-seed", doc="random-road seed")
+    observer: str = setting(
+        "spec",
+        choices=ctl.OBSERVERS,
+        doc="spec: the three seat displacement sensors, disturbances as noise (Eq. 88-89); "
+        "seat-track-input: an extension that also measures the seat-track motion "
+        "(accelerometer + rate gyro)",
+    )
+
+    def __post_init__(self) -> None:
+        parse_texts(self)
+        check_settings(self, flags=True)
+        object.__setattr__(self, "road", road_mod.road_name(self.road, what="--road"))
+
+    def ride(self) -> dict[str, Any]:
+        """The ride's and the observer's keywords of the study functions."""
+        return dict(
+            road=self.road,
+            duration=self.duration,
+            speed=self.speed,
+            seed=self.seed,
+            observer=self.observer,
+        )
 
 
 def seat_track_input(car: vehicle.CarRun, seat: str = SEAT) -> psg.SeatTrackInput:
@@ -1209,32 +1324,3 @@ def linear_vs_nonlinear(
             "relative": diff / dyn if dyn else 0.0,
         }
     return res
-
-
-def closed_loop_benchmark(duration: float = 10.0, repeat: int = 3) -> dict:
-    """Closed-loop LQG run on the nonlinear passenger (observer, actuator model, recording)
-    vs bare ``mj_step``, plus the linearize + design time; keys as
-    :func:`ridecomfort_mj.studies.benchmark.passenger_benchmark` (issue 5 goals: RTF >= 10,
-    design <= 1 s)."""
-    pm = psg.load()
-    inp = rough_ride_input(RoughRide(duration=duration))
-    design_s = benchmark.best_of(lambda: ctl.design(pm), repeat)
-    lqg = ctl.design(pm)
-    plant = ctl.one_way_plant(pm, inp)
-    nstep = plant.n_steps
-    t_run = benchmark.best_of(lambda: ctl.run_closed_loop(plant, lqg), repeat)
-    t_bare = benchmark.bare_step_seconds(pm.model, pm.solved_equilibrium().qpos, nstep, repeat)
-    sim = nstep * pm.model.opt.timestep
-    return {
-        "model": "passenger closed-loop LQG",
-        "sim_seconds": sim,
-        "timestep_s": pm.model.opt.timestep,
-        "integrator": "RK4",
-        "nv": pm.model.nv,
-        "run_wall_s": t_run,
-        "bare_mj_step_wall_s": t_bare,
-        "real_time_factor": sim / t_run,
-        "bare_real_time_factor": sim / t_bare,
-        "run_over_bare": t_run / t_bare,
-        "linearize_and_design_s": design_s,
-    }
