@@ -164,6 +164,17 @@ def numbers(**rule) -> Callable[[str, str], tuple[float, ...]]:
     return functools.partial(number_list, **rule)
 
 
+def observer_setting():
+    """A configuration's ``observer`` field (``--observer spec|seat-track-input``)."""
+    return setting(
+        "spec",
+        choices=ctl.OBSERVERS,
+        doc="spec: the three seat displacement sensors, disturbances as noise (Eq. 88-89); "
+        "seat-track-input: an extension that also measures the seat-track motion "
+        "(accelerometer + rate gyro)",
+    )
+
+
 @dataclass(frozen=True)
 class RideOptions:
     """The ride of an active-seat study and its observer, as a command's options give them
@@ -186,13 +197,7 @@ class RideOptions:
     duration: float = setting(10.0, unit="s", lo=0.0, lo_open=True, doc="simulated time")
     speed: float = setting(SPEED, unit="m/s", lo=0.0, lo_open=True, doc="car speed")
     seed: int = setting(0, lo=0, old="--road-seed", doc="random-road seed")
-    observer: str = setting(
-        "spec",
-        choices=ctl.OBSERVERS,
-        doc="spec: the three seat displacement sensors, disturbances as noise (Eq. 88-89); "
-        "seat-track-input: an extension that also measures the seat-track motion "
-        "(accelerometer + rate gyro)",
-    )
+    observer: str = observer_setting()
 
     def __post_init__(self) -> None:
         parse_texts(self)

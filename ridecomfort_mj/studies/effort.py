@@ -1131,13 +1131,7 @@ class SweepEffortOptions:
         False,
         doc="also pick R from the budget per preset (bisection; robustness runs on A-C, bump)",
     )
-    observer: str = setting(
-        "spec",
-        choices=ctl.OBSERVERS,
-        doc="spec: the three seat displacement sensors, disturbances as noise (Eq. 88-89); "
-        "seat-track-input: an extension that also measures the seat-track motion "
-        "(accelerometer + rate gyro)",
-    )
+    observer: str = S.observer_setting()
 
     def __post_init__(self) -> None:
         parse_texts(self)
