@@ -18,6 +18,7 @@ import dataclasses
 import sys
 from typing import Any
 
+from ridecomfort_mj import settings as S
 from ridecomfort_mj.cli import _common
 from ridecomfort_mj.parameter_files import ParameterChoice, is_parameter_file  # noqa: F401
 
@@ -159,8 +160,6 @@ def add_settings(parser, cls, *, only=None, skip=(), defaults=None, title=None) 
     """Add the options of configuration `cls`'s :func:`~ridecomfort_mj.settings.setting`
     fields to `parser` (`only`/`skip`: field names; `defaults`: this command's own
     defaults; `title`: an argument group). :func:`from_args` reads them back."""
-    from ridecomfort_mj import settings as S
-
     target = parser if title is None else parser.add_argument_group(title)
     groups: dict[str, Any] = {}
     for f, s in S.settings(cls):
@@ -176,8 +175,6 @@ def add_settings(parser, cls, *, only=None, skip=(), defaults=None, title=None) 
 
 def add_field(parser, name: str, s, default: Any = None, *, old_into=None) -> None:
     """Add the option of one :class:`~ridecomfort_mj.settings.Setting` `s` of field `name`."""
-    from ridecomfort_mj import settings as S
-
     flag = S.flag_of(name, s)
     if not flag:
         return
@@ -208,8 +205,6 @@ def add_field(parser, name: str, s, default: Any = None, *, old_into=None) -> No
 def from_args(cls, args, **given):
     """The configuration `cls` of the parsed options (its setting fields found in `args`)
     and `given` (the fields the command sets), checked with the options' names."""
-    from ridecomfort_mj import settings as S
-
     values = {f.name: getattr(args, f.name) for f, _ in S.settings(cls) if hasattr(args, f.name)}
     for f, s in S.settings(cls):
         if s.parse is not None and isinstance(values.get(f.name), str):
