@@ -618,7 +618,7 @@ def run_closed_loop(
             u = -(K @ (xt if state_feedback else xh))
             f_cmd[k] = u
             u = dyn.step(u)
-            if gate_adr is not None:  # pad forces at x_(k-1): the sensors of the last step
+            if gate_adr is not None and gated is not None:  # pad forces at x_(k-1)
                 u = contact_gate(u, data.sensordata[gate_adr], gated)
             data.ctrl[ids] = u
         plant.set_inputs(data, k)
