@@ -8,6 +8,7 @@ import dataclasses
 import json
 import math
 import re
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -549,3 +550,36 @@ def test_bump_active_beats_passive():
     res = S.control_study("bump", 4.0)
     assert res["tyre_contact_lost"]
     assert res["arc_reduction_pct"] > 0
+
+
+def test_study_control_writes_its_folder_whole(tmp_path, capsys, monkeypatch):
+    """``study control`` stages --out and swaps it in whole: a run that fails while writing
+    leaves the earlier result as it was, and a folder that is not a result is refused
+    before any computing (exit 2) unless --force."""
+    from ridecomfort_mj import output
+    from ridecomfort_mj.io import resultdir
+
+    out = tmp_path / "c"
+    argv = ["study", "control", "--duration", "2", "--no-plots", "--no-effort-budget"]
+    argv += ["--no-crossover", "--out", str(out)]
+    assert cli.main(argv) == 0
+    before = {p.name: p.read_bytes() for p in out.iterdir()}
+    assert "manifest.json" in before
+    resultdir.verify(out)  # exactly the files its manifest lists
+
+    def broken(result, folder, **k):  # writes one file, then the disk is full
+        (Path(folder) / "control.json").write_text("{half")
+        raise OSError("disk full")
+
+    monkeypatch.setattr(output, "write", broken)
+    assert cli.main(argv) == 1
+    assert {p.name: p.read_bytes() for p in out.iterdir()} == before
+    monkeypatch.undo()
+
+    foreign = tmp_path / "mine"
+    foreign.mkdir()
+    (foreign / "notes.txt").write_text("keep")
+    capsys.readouterr()
+    assert cli.main([*argv[:-1], str(foreign)]) == 2
+    assert "pass --force" in capsys.readouterr().err
+    assert (foreign / "notes.txt").read_text() == "keep"

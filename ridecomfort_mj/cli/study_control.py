@@ -11,13 +11,19 @@ Each command's options are the settings of its configuration in
 from __future__ import annotations
 
 import dataclasses
+from contextlib import nullcontext
 from pathlib import Path
 
 from ridecomfort_mj import output
 from ridecomfort_mj.cli import _common
 from ridecomfort_mj.cli import options as opt
+from ridecomfort_mj.io import resultdir
 from ridecomfort_mj.studies import control_results as C
 from ridecomfort_mj.studies.control import Execution
+
+#: What marks a ``study control`` folder written before it was staged (replaced without
+#: --force).
+LEGACY = ("control.json",)
 
 #: The sweeps: their options and help.
 SWEEPS = {
@@ -37,6 +43,7 @@ def register_study(sub) -> None:
     opt.add_settings(p, C.ControlOptions)
     opt.add_plots_argument(p)
     opt.add_effort_arguments(p)
+    _common.add_force(p)
     _add_common(p, run_control)
     runs = {"actuator": run_actuator, "backrest": run_backrest, "limits": run_limits}
     for name, (cls, what) in SWEEPS.items():
@@ -61,22 +68,25 @@ def _parameters(args) -> dict:
     return {"passenger": choice.passenger_parameters(), "vehicle_params": vehicle}
 
 
-def _write(args, result, **used) -> int:
-    """Copy the parameter files into --out, then write `result` there (not staged: the
-    sweeps' resumable run files live in --out) and print its summary."""
-    files = opt.copy_param_files(args, args.out, **used)
-    result = dataclasses.replace(result, parameter_files=files)
+def _write(args, result, staged: bool = False, **used) -> int:
+    """Copy the parameter files and write `result` into --out and print its summary:
+    `staged`, a staging folder swapped in whole (``study control``), else into --out
+    itself (the sweeps: their resumable run files live there)."""
     plots = not getattr(args, "no_plots", False)
-    written = output.write(
-        result, args.out, command=_common.command_line(), plots=plots, staged=False
-    )
+    with _common.out_folder(args, legacy=LEGACY) if staged else nullcontext(args.out) as out:
+        result = dataclasses.replace(
+            result, parameter_files=opt.copy_param_files(args, out, **used)
+        )
+        written = output.write(
+            result, out, command=_common.command_line(), plots=plots, staged=False
+        )
     print(f"wrote {args.out}/: {', '.join(written)}")
     return 0
 
 
 def run_control(args) -> int:
     options = opt.from_args(C.ControlOptions, args)
-    _common.writable_out(args.out)
+    resultdir.check_out_dir(args.out, force=args.force, legacy=LEGACY)
     budget = None
     if options.uses_budget:
         budget = opt.effort_budget_from_args(args, duration=options.duration, speed=options.speed)
@@ -91,7 +101,7 @@ def run_control(args) -> int:
     )
     bprog.close()
     vehicle = opt.vehicle_from_args(args)
-    return _write(args, result, vehicle=vehicle, seat=params["passenger"].seat)
+    return _write(args, result, staged=True, vehicle=vehicle, seat=params["passenger"].seat)
 
 
 def _sweep(args, name: str) -> int:
