@@ -154,3 +154,19 @@ def test_scene_batch_on_threads_equals_run_scene(sc):
         np.testing.assert_array_equal(a.car.tyre_normal_force, b.car.tyre_normal_force)
         np.testing.assert_array_equal(a.passenger["L5S1_axial"], b.passenger["L5S1_axial"])
     assert not np.array_equal(many[0].car.qpos, many[1].car.qpos)  # the roads differ
+
+
+def test_the_seated_passenger_fits_under_the_roof(pm):
+    """The car's visual shell (car.xml) holds the settled passenger: the top of the head
+    (its ellipsoid) at the scene's equilibrium sits at least 5 cm under the cabin roof and
+    inside the cabin's length and width, so the videos never show the head through it."""
+    sc = scene.build_scene(pm)  # with the visuals
+    m, d = sc.model, mujoco.MjData(sc.model)
+    mujoco.mj_forward(m, d)
+    head = m.geom(scene.PREFIX + "head_geom").id
+    cabin = m.geom("body_cabin").id
+    top_head = d.geom_xpos[head][2] + m.geom_size[head][2]
+    roof = d.geom_xpos[cabin][2] + m.geom_size[cabin][2]
+    assert roof - top_head >= 0.05
+    rel = d.geom_xpos[head] - d.geom_xpos[cabin]
+    assert abs(rel[0]) < m.geom_size[cabin][0] and abs(rel[1]) < m.geom_size[cabin][1]

@@ -57,11 +57,13 @@
       <site name="seat_track_fr" pos="-0.1186 -0.37 -0.25" size="0.02" rgba="1 1 0 1" group="3"/>
       <site name="seat_track_rl" pos="-1.0186 0.37 -0.25" size="0.02" rgba="1 1 0 1" group="3"/>
       <site name="seat_track_rr" pos="-1.0186 -0.37 -0.25" size="0.02" rgba="1 1 0 1" group="3"/>
-      <!-- Visual body shell, assumed size 4.8 x 1.8 x 1.1 m sedan. -->
+      <!-- Visual body shell, assumed: 4.8 x 1.8 m, its roof 1.52 m above the road (z 0.98
+           from the CG), 0.1 m above the top of the seated passenger's head (1.42 m; the
+           scene test checks the clearance). -->
       <geom name="body_lower" class="visual" type="box" size="2.4 0.9 0.25"
             pos="-0.2 0 0.0" material="car_paint"/>
-      <geom name="body_cabin" class="visual" type="box" size="1.3 0.8 0.25"
-            pos="-0.55 0 0.5" material="car_paint"/>
+      <geom name="body_cabin" class="visual" type="box" size="1.3 0.8 0.365"
+            pos="-0.55 0 0.615" material="car_paint"/>
       <!-- Visual seats (cushion + backrest) over each seat track, assumed sizes. -->
       <geom name="seat_cushion_fl" class="visual" type="box" size="0.25 0.24 0.06"
             pos="-0.1186 0.37 -0.05" material="seat_fabric"/>
