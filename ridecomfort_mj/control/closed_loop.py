@@ -113,23 +113,10 @@ def compensator(lqg: LQGDesign, h: float) -> Compensator:
     A one-state loop (``x⁺ = x + h u``, h = 0.01 s, measured directly and seen as the
     first ARC deflection; observer gain L = 1, ``K h = 0.5``):
 
-    >>> import control as ct
     >>> import numpy as np
-    >>> from ridecomfort_mj.control import closed_loop, lqg, plant
+    >>> from ridecomfort_mj.control import closed_loop, lqg
     >>> h = 0.01
-    >>> B = np.zeros((1, 7))
-    >>> B[0, 0] = h
-    >>> C = np.zeros((12, 1))
-    >>> C[0, 0] = C[6, 0] = 1.0  # first ARC term and q_seat_cushion
-    >>> sys = ct.ss([[1.0]], B, C, np.zeros((12, 7)), h,
-    ...             inputs=list(plant.CONTROL_INPUTS + plant.DISTURBANCE_INPUTS),
-    ...             outputs=list(plant.ARC_TERMS + plant.MEASUREMENTS + plant.ACCELERATIONS))
-    >>> sub = plant.PassengerSubsystem(sys, {}, np.zeros(3), np.zeros(1), 0.0)
-    >>> K = np.array([[0.5 / h], [0.0], [0.0]])
-    >>> L = np.array([[1.0, 0.0, 0.0]])
-    >>> toy = lqg.LQGDesign(sub, lqg.LQRDesign(K, None, None, None, None, h),
-    ...                     lqg.KalmanDesign(L, None, None, None, None, h),
-    ...                     lqg.NoiseModel(), 1.0, 0.0, 0.0)
+    >>> toy = lqg.integrator_loop(h, 0.5, arc_output=True)
 
     The Kalman prediction form: Φ = A − L C = 0 (deadbeat), Γ_u = B, Γ_y = L:
 
@@ -918,23 +905,10 @@ def observer_convergence(
     A one-state loop (``x⁺ = x + h u``, h = 0.01 s, measured directly and seen as the
     first ARC deflection; observer gain L = 1, ``K h = 0.5``):
 
-    >>> import control as ct
     >>> import numpy as np
-    >>> from ridecomfort_mj.control import closed_loop, lqg, plant
+    >>> from ridecomfort_mj.control import closed_loop, lqg
     >>> h = 0.01
-    >>> B = np.zeros((1, 7))
-    >>> B[0, 0] = h
-    >>> C = np.zeros((12, 1))
-    >>> C[0, 0] = C[6, 0] = 1.0  # first ARC term and q_seat_cushion
-    >>> sys = ct.ss([[1.0]], B, C, np.zeros((12, 7)), h,
-    ...             inputs=list(plant.CONTROL_INPUTS + plant.DISTURBANCE_INPUTS),
-    ...             outputs=list(plant.ARC_TERMS + plant.MEASUREMENTS + plant.ACCELERATIONS))
-    >>> sub = plant.PassengerSubsystem(sys, {}, np.zeros(3), np.zeros(1), 0.0)
-    >>> K = np.array([[0.5 / h], [0.0], [0.0]])
-    >>> L = np.array([[1.0, 0.0, 0.0]])
-    >>> toy = lqg.LQGDesign(sub, lqg.LQRDesign(K, None, None, None, None, h),
-    ...                     lqg.KalmanDesign(L, None, None, None, None, h),
-    ...                     lqg.NoiseModel(), 1.0, 0.0, 0.0)
+    >>> toy = lqg.integrator_loop(h, 0.5, arc_output=True)
 
     A deadbeat observer (A − L C = 0) has the state after one sample, 0.01 s:
 

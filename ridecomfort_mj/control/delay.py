@@ -119,23 +119,10 @@ def delayed_loop_matrix(
     0.445 for d = 1, 2, 3): d = 3 (30 ms) is the first unstable delay. At d = 0 the root
     is 1 − g = 0.5, at d = 1 the roots of ``z² − z + g`` have |z| = √g:
 
-    >>> import control as ct
     >>> import numpy as np
-    >>> from ridecomfort_mj.control import delay, lqg, plant
+    >>> from ridecomfort_mj.control import delay, lqg
     >>> h = 0.01
-    >>> B = np.zeros((1, 7))
-    >>> B[0, 0] = h
-    >>> C = np.zeros((12, 1))
-    >>> C[6, 0] = 1.0  # q_seat_cushion
-    >>> sys = ct.ss([[1.0]], B, C, np.zeros((12, 7)), h,
-    ...             inputs=list(plant.CONTROL_INPUTS + plant.DISTURBANCE_INPUTS),
-    ...             outputs=list(plant.ARC_TERMS + plant.MEASUREMENTS + plant.ACCELERATIONS))
-    >>> sub = plant.PassengerSubsystem(sys, {}, np.zeros(3), np.zeros(1), 0.0)
-    >>> K = np.array([[0.5 / h], [0.0], [0.0]])
-    >>> L = np.array([[1.0, 0.0, 0.0]])
-    >>> toy = lqg.LQGDesign(sub, lqg.LQRDesign(K, None, None, None, None, h),
-    ...                     lqg.KalmanDesign(L, None, None, None, None, h),
-    ...                     lqg.NoiseModel(), 1.0, 0.0, 0.0)
+    >>> toy = lqg.integrator_loop(h, 0.5)
     >>> M = delay.delayed_loop_matrix(toy, 1, observer_input="applied")
     >>> M.shape  # x, x̂ and one delayed command per actuator
     (5, 5)
@@ -276,23 +263,10 @@ def destabilising_delay(
     0.445 for d = 1, 2, 3): d = 3 (30 ms) is the first unstable delay. At d = 0 the root
     is 1 − g = 0.5, at d = 1 the roots of ``z² − z + g`` have |z| = √g:
 
-    >>> import control as ct
     >>> import numpy as np
-    >>> from ridecomfort_mj.control import delay, lqg, plant
+    >>> from ridecomfort_mj.control import delay, lqg
     >>> h = 0.01
-    >>> B = np.zeros((1, 7))
-    >>> B[0, 0] = h
-    >>> C = np.zeros((12, 1))
-    >>> C[6, 0] = 1.0  # q_seat_cushion
-    >>> sys = ct.ss([[1.0]], B, C, np.zeros((12, 7)), h,
-    ...             inputs=list(plant.CONTROL_INPUTS + plant.DISTURBANCE_INPUTS),
-    ...             outputs=list(plant.ARC_TERMS + plant.MEASUREMENTS + plant.ACCELERATIONS))
-    >>> sub = plant.PassengerSubsystem(sys, {}, np.zeros(3), np.zeros(1), 0.0)
-    >>> K = np.array([[0.5 / h], [0.0], [0.0]])
-    >>> L = np.array([[1.0, 0.0, 0.0]])
-    >>> toy = lqg.LQGDesign(sub, lqg.LQRDesign(K, None, None, None, None, h),
-    ...                     lqg.KalmanDesign(L, None, None, None, None, h),
-    ...                     lqg.NoiseModel(), 1.0, 0.0, 0.0)
+    >>> toy = lqg.integrator_loop(h, 0.5)
     >>> r = delay.destabilising_delay(toy, observer_input="applied")
     >>> r["destabilising_delay_s"], r["bracket_s"], r["spectral_radius_at_0"]
     (0.03, [0.02, 0.03], 0.5)

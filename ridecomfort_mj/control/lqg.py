@@ -13,8 +13,11 @@ import numpy as np
 from ridecomfort_mj import passenger as psg
 from ridecomfort_mj.control.comfort import ComfortFilter, augmented_problem, comfort_filter
 from ridecomfort_mj.control.plant import (
+    ACCELERATIONS,
     ARC_TERMS,
     CONTROL_INPUTS,
+    DISTURBANCE_INPUTS,
+    MEASUREMENTS,
     PassengerSubsystem,
     passenger_subsystem,
 )
@@ -645,6 +648,67 @@ class LQGDesign:
     def K_plant(self) -> np.ndarray:
         """The gain on the 50 passenger states (the comfort design's filter states excluded)."""
         return self.lqr.K[:, : self.subsystem.sys.nstates]
+
+
+def integrator_loop(h: float = 0.01, gain: float = 0.5, *, arc_output: bool = False) -> LQGDesign:
+    """A one-state loop whose closed forms the examples of ``control`` check against.
+
+    The plant is the integrator ``x⁺ = x + h u`` driven by the first actuator (F_cH) alone
+    and measured directly as ``q_seat_cushion`` (with `arc_output` also seen as the first
+    ARC deflection); the regulator is ``K h = gain`` on F_cH, the observer the deadbeat
+    L = 1 on that measurement (``x̂ = x`` one step after the force is known). The other
+    actuators, measurements and disturbances are idle.
+
+    Parameters
+    ----------
+    h : float
+        Sample time [s].
+    gain : float
+        Loop gain K h [-].
+    arc_output : bool
+        Also output the state as the first ARC term.
+
+    Returns
+    -------
+    LQGDesign
+        A discrete design at `h`: the regulator pole 1 − gain, the observer pole 0; P, the
+        weights, the noise model, R and the times are placeholders (NaN, defaults, 0).
+
+    Examples
+    --------
+    >>> toy = integrator_loop()
+    >>> toy.dt, float(toy.lqr.K[0, 0]), float(toy.kalman.L[0, 0])
+    (0.01, 50.0, 1.0)
+    """
+    B = np.zeros((1, len(CONTROL_INPUTS) + len(DISTURBANCE_INPUTS)))
+    B[0, 0] = h
+    outputs = list(ARC_TERMS + MEASUREMENTS + ACCELERATIONS)
+    C = np.zeros((len(outputs), 1))
+    C[outputs.index("q_seat_cushion"), 0] = 1.0
+    if arc_output:
+        C[0, 0] = 1.0
+    sys = ct.ss(
+        [[1.0]],
+        B,
+        C,
+        np.zeros((len(outputs), B.shape[1])),
+        h,
+        inputs=list(CONTROL_INPUTS + DISTURBANCE_INPUTS),
+        outputs=outputs,
+    )
+    sub = PassengerSubsystem(sys, {}, np.zeros(3), np.zeros(1), 0.0)
+    K = np.array([[gain / h], [0.0], [0.0]])
+    L = np.array([[1.0, 0.0, 0.0]])
+    unset = np.full((1, 1), np.nan)  # chosen gains, not a Riccati solution of weights
+    return LQGDesign(
+        sub,
+        LQRDesign(K, unset, np.array([1.0 - gain]), unset, unset, h),
+        KalmanDesign(L, unset, np.array([0.0]), unset, unset, h),
+        NoiseModel(),
+        1.0,
+        0.0,
+        0.0,
+    )
 
 
 def design(

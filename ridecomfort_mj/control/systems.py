@@ -65,23 +65,10 @@ def controller_system(lqg: LQGDesign) -> ct.StateSpace:
     The one-state loop of :func:`ridecomfort_mj.control.delay.destabilising_delay`
     (``x⁺ = x + h u``, h = 0.01 s, deadbeat observer L = 1, ``K h = 0.5``):
 
-    >>> import control as ct
     >>> import numpy as np
-    >>> from ridecomfort_mj.control import lqg, plant, systems
+    >>> from ridecomfort_mj.control import lqg, systems
     >>> h = 0.01
-    >>> B = np.zeros((1, 7))
-    >>> B[0, 0] = h
-    >>> C = np.zeros((12, 1))
-    >>> C[6, 0] = 1.0  # q_seat_cushion
-    >>> sys = ct.ss([[1.0]], B, C, np.zeros((12, 7)), h,
-    ...             inputs=list(plant.CONTROL_INPUTS + plant.DISTURBANCE_INPUTS),
-    ...             outputs=list(plant.ARC_TERMS + plant.MEASUREMENTS + plant.ACCELERATIONS))
-    >>> sub = plant.PassengerSubsystem(sys, {}, np.zeros(3), np.zeros(1), 0.0)
-    >>> K = np.array([[0.5 / h], [0.0], [0.0]])
-    >>> L = np.array([[1.0, 0.0, 0.0]])
-    >>> toy = lqg.LQGDesign(sub, lqg.LQRDesign(K, None, None, None, None, h),
-    ...                     lqg.KalmanDesign(L, None, None, None, None, h),
-    ...                     lqg.NoiseModel(), 1.0, 0.0, 0.0)
+    >>> toy = lqg.integrator_loop(h, 0.5)
 
     Here ``Φ − Γ_u K = (1 − L) − h K = −0.5`` and the controller is −50 / (z + 0.5) [N/m]:
 
@@ -139,23 +126,10 @@ def closed_loop_system(lqg: LQGDesign) -> ct.StateSpace:
     The one-state loop of :func:`ridecomfort_mj.control.delay.destabilising_delay`
     (``x⁺ = x + h u``, h = 0.01 s, deadbeat observer L = 1, ``K h = 0.5``):
 
-    >>> import control as ct
     >>> import numpy as np
-    >>> from ridecomfort_mj.control import lqg, plant, systems
+    >>> from ridecomfort_mj.control import lqg, systems
     >>> h = 0.01
-    >>> B = np.zeros((1, 7))
-    >>> B[0, 0] = h
-    >>> C = np.zeros((12, 1))
-    >>> C[6, 0] = 1.0  # q_seat_cushion
-    >>> sys = ct.ss([[1.0]], B, C, np.zeros((12, 7)), h,
-    ...             inputs=list(plant.CONTROL_INPUTS + plant.DISTURBANCE_INPUTS),
-    ...             outputs=list(plant.ARC_TERMS + plant.MEASUREMENTS + plant.ACCELERATIONS))
-    >>> sub = plant.PassengerSubsystem(sys, {}, np.zeros(3), np.zeros(1), 0.0)
-    >>> K = np.array([[0.5 / h], [0.0], [0.0]])
-    >>> L = np.array([[1.0, 0.0, 0.0]])
-    >>> toy = lqg.LQGDesign(sub, lqg.LQRDesign(K, None, None, None, None, h),
-    ...                     lqg.KalmanDesign(L, None, None, None, None, h),
-    ...                     lqg.NoiseModel(), 1.0, 0.0, 0.0)
+    >>> toy = lqg.integrator_loop(h, 0.5)
 
     Separation principle: the closed-loop poles are the regulator's 1 − K h = 0.5 and the
     deadbeat observer's 0:
@@ -209,23 +183,10 @@ def return_difference(lqg: LQGDesign, freqs_hz=None, *, state_feedback: bool = F
     The one-state loop of :func:`ridecomfort_mj.control.delay.destabilising_delay`
     (``x⁺ = x + h u``, h = 0.01 s, deadbeat observer L = 1, ``K h = 0.5``):
 
-    >>> import control as ct
     >>> import numpy as np
-    >>> from ridecomfort_mj.control import lqg, plant, systems
+    >>> from ridecomfort_mj.control import lqg, systems
     >>> h = 0.01
-    >>> B = np.zeros((1, 7))
-    >>> B[0, 0] = h
-    >>> C = np.zeros((12, 1))
-    >>> C[6, 0] = 1.0  # q_seat_cushion
-    >>> sys = ct.ss([[1.0]], B, C, np.zeros((12, 7)), h,
-    ...             inputs=list(plant.CONTROL_INPUTS + plant.DISTURBANCE_INPUTS),
-    ...             outputs=list(plant.ARC_TERMS + plant.MEASUREMENTS + plant.ACCELERATIONS))
-    >>> sub = plant.PassengerSubsystem(sys, {}, np.zeros(3), np.zeros(1), 0.0)
-    >>> K = np.array([[0.5 / h], [0.0], [0.0]])
-    >>> L = np.array([[1.0, 0.0, 0.0]])
-    >>> toy = lqg.LQGDesign(sub, lqg.LQRDesign(K, None, None, None, None, h),
-    ...                     lqg.KalmanDesign(L, None, None, None, None, h),
-    ...                     lqg.NoiseModel(), 1.0, 0.0, 0.0)
+    >>> toy = lqg.integrator_loop(h, 0.5)
 
     Full-state loop: ``1 + K h / (z − 1) = (z − 0.5) / (z − 1)``, smallest at Nyquist
     (z = −1, 50 Hz): 1.5 / 2 = 0.75 (the idle actuators contribute 1):
