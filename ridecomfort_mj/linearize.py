@@ -25,6 +25,17 @@ import numpy as np
 
 from ridecomfort_mj.errors import ControlDesignError, ParameterError
 
+#: The examples' model: a 1 kg mass on a 100 N/m spring with 2 N s/m damping
+#: (ω_n = 10 rad/s, ζ = 0.1) along z, driven by the force ``force`` [N] and measured by
+#: ``z_pos`` [m]; no gravity, 1 ms step.
+MASS_SPRING_XML = (
+    '<mujoco><option gravity="0 0 0" timestep="0.001"/><worldbody><body>'
+    '<joint name="z" type="slide" axis="0 0 1" stiffness="100" damping="2"/>'
+    '<geom type="sphere" size="0.1" mass="1"/></body></worldbody>'
+    '<actuator><motor name="force" joint="z"/></actuator>'
+    '<sensor><jointpos name="z_pos" joint="z"/></sensor></mujoco>'
+)
+
 
 @dataclass(frozen=True)
 class Linearization:
@@ -79,12 +90,7 @@ def state_names(model: mujoco.MjModel) -> list[str]:
     >>> import mujoco
     >>> import numpy as np
     >>> from ridecomfort_mj import linearize
-    >>> model = mujoco.MjModel.from_xml_string(
-    ...     '<mujoco><option gravity="0 0 0" timestep="0.001"/><worldbody><body>'
-    ...     '<joint name="z" type="slide" axis="0 0 1" stiffness="100" damping="2"/>'
-    ...     '<geom type="sphere" size="0.1" mass="1"/></body></worldbody>'
-    ...     '<actuator><motor name="force" joint="z"/></actuator>'
-    ...     '<sensor><jointpos name="z_pos" joint="z"/></sensor></mujoco>')
+    >>> model = mujoco.MjModel.from_xml_string(linearize.MASS_SPRING_XML)
     >>> linearize.state_names(model), linearize.sensor_names(model)
     (['q:z', 'v:z'], ['z_pos'])
     """
@@ -198,12 +204,7 @@ def linearize_continuous(
     >>> import mujoco
     >>> import numpy as np
     >>> from ridecomfort_mj import linearize
-    >>> model = mujoco.MjModel.from_xml_string(
-    ...     '<mujoco><option gravity="0 0 0" timestep="0.001"/><worldbody><body>'
-    ...     '<joint name="z" type="slide" axis="0 0 1" stiffness="100" damping="2"/>'
-    ...     '<geom type="sphere" size="0.1" mass="1"/></body></worldbody>'
-    ...     '<actuator><motor name="force" joint="z"/></actuator>'
-    ...     '<sensor><jointpos name="z_pos" joint="z"/></sensor></mujoco>')
+    >>> model = mujoco.MjModel.from_xml_string(linearize.MASS_SPRING_XML)
     >>> lin = linearize.linearize_continuous(model, np.zeros(1))
     >>> lin.A.round(6).tolist(), lin.B.round(6).tolist()
     ([[0.0, 1.0], [-100.0, -2.0]], [[0.0], [1.0]])
@@ -294,12 +295,7 @@ def linearize_discrete(
     >>> import mujoco
     >>> import numpy as np
     >>> from ridecomfort_mj import linearize
-    >>> model = mujoco.MjModel.from_xml_string(
-    ...     '<mujoco><option gravity="0 0 0" timestep="0.001"/><worldbody><body>'
-    ...     '<joint name="z" type="slide" axis="0 0 1" stiffness="100" damping="2"/>'
-    ...     '<geom type="sphere" size="0.1" mass="1"/></body></worldbody>'
-    ...     '<actuator><motor name="force" joint="z"/></actuator>'
-    ...     '<sensor><jointpos name="z_pos" joint="z"/></sensor></mujoco>')
+    >>> model = mujoco.MjModel.from_xml_string(linearize.MASS_SPRING_XML)
 
     Its static gain, 1 / k = 0.01 m/N, and its gain at resonance, 1 / (c ω_n) = 0.05 m/N,
     are those of the continuous model:
@@ -393,12 +389,7 @@ def frequency_response(
     >>> import mujoco
     >>> import numpy as np
     >>> from ridecomfort_mj import linearize
-    >>> model = mujoco.MjModel.from_xml_string(
-    ...     '<mujoco><option gravity="0 0 0" timestep="0.001"/><worldbody><body>'
-    ...     '<joint name="z" type="slide" axis="0 0 1" stiffness="100" damping="2"/>'
-    ...     '<geom type="sphere" size="0.1" mass="1"/></body></worldbody>'
-    ...     '<actuator><motor name="force" joint="z"/></actuator>'
-    ...     '<sensor><jointpos name="z_pos" joint="z"/></sensor></mujoco>')
+    >>> model = mujoco.MjModel.from_xml_string(linearize.MASS_SPRING_XML)
 
     Static gain 1 / k = 0.01 m/N; at ω_n the gain is 1 / (c ω_n) = 0.05 m/N:
 
@@ -519,12 +510,7 @@ def transition_fd(
     >>> import mujoco
     >>> import numpy as np
     >>> from ridecomfort_mj import linearize
-    >>> model = mujoco.MjModel.from_xml_string(
-    ...     '<mujoco><option gravity="0 0 0" timestep="0.001"/><worldbody><body>'
-    ...     '<joint name="z" type="slide" axis="0 0 1" stiffness="100" damping="2"/>'
-    ...     '<geom type="sphere" size="0.1" mass="1"/></body></worldbody>'
-    ...     '<actuator><motor name="force" joint="z"/></actuator>'
-    ...     '<sensor><jointpos name="z_pos" joint="z"/></sensor></mujoco>')
+    >>> model = mujoco.MjModel.from_xml_string(linearize.MASS_SPRING_XML)
 
     With MuJoCo's RK4 integrator one step of the (linear) model is the RK4 step of its
     continuous linearization:
