@@ -243,12 +243,7 @@ def passenger_twins(
             c = timestep_check.check_stepper_against_reference(
                 h, inp, pm, stepper=stepper, t_start=min(1.0, duration / 5)
             )
-            name, worst = c.worst
-            extra.update(
-                error_vs_reference_pct=None if c.diverged else 100.0 * worst,
-                error_figure=name,
-                reference_timestep_s=c.reference_timestep,
-            )
+            extra.update(c.bench_fields())
         label = "passenger (driven seat track)"
         if stepper != "rk4" or h != h0:
             label += f", {stepper.upper()} {1e3 * h:g} ms"
@@ -445,12 +440,7 @@ def closed_loop_stepper_twins(
             c = timestep_check.check_closed_loop_against_reference(
                 h, inp, pm, stepper=stepper, lqg=lqg, t_start=min(1.0, duration / 5)
             )
-            name, worst = c.worst
-            extra.update(
-                error_vs_reference_pct=None if c.diverged else 100.0 * worst,
-                error_figure=name,
-                reference_timestep_s=c.reference_timestep,
-            )
+            extra.update(c.bench_fields())
 
         def run(plant=plant, lqg=lqg, stepper=stepper):
             return control.run_closed_loop(plant, lqg, stepper=stepper)
@@ -503,12 +493,7 @@ def scene_stepper_twins(
             c = timestep_check.check_scene_against_reference(
                 h, rd, pm, speed=speed, duration=duration, t_start=min(1.0, duration / 5)
             )
-            name, worst = c.worst
-            extra.update(
-                error_vs_reference_pct=None if c.diverged else 100.0 * worst,
-                error_figure=name,
-                reference_timestep_s=c.reference_timestep,
-            )
+            extra.update(c.bench_fields())
 
         def run(sc=sc):
             return scene.run_scene(sc, rd, speed=speed, duration=duration)

@@ -104,6 +104,16 @@ class Convergence:
     def passes(self) -> bool:
         return self.worst[1] < TOLERANCE
 
+    def bench_fields(self) -> dict:
+        """The bench row's fields of this check (docs/speed.md): the largest change in
+        percent (None if a run diverged), its figure and the reference step [s]."""
+        name, worst = self.worst
+        return {
+            "error_vs_reference_pct": None if self.diverged else 100.0 * worst,
+            "error_figure": name,
+            "reference_timestep_s": self.reference_timestep,
+        }
+
     def to_json(self) -> dict:
         name, worst = self.worst
         return {
