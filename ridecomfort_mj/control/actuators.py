@@ -278,27 +278,29 @@ class ActuatorDynamics:
         return u
 
 
-def contact_gate(u: np.ndarray, pad_force: np.ndarray, gated: np.ndarray) -> np.ndarray:
+def contact_gate(u: np.ndarray, sensordata: np.ndarray, pad_force_adr: np.ndarray) -> np.ndarray:
     """The active force a backrest pad passes on to the back (push-only pads).
 
     The lumbar and thorax actuators F_cL, F_cT act along the pad's line between backrest
     and spine. A pad only pushes: while it stands open (its contact force is 0) it passes
     no active force, and it cannot pull the back harder than its own compression pushes
     (the total ``F_pad + F_active`` stays >= 0; a stronger pull lifts the pad off). So for
-    each gated actuator j: ``u_j = 0`` if ``pad_force_j <= 0``, else ``max(u_j,
-    -pad_force_j)``. `pad_force` is the pad's contact force at the last sample (the
-    actuatorfrc sensor read at x_(k-1), the same latency as the observer's measurements),
-    `gated` the actuators it applies to (F_cH is not gated: it moves the cushion, which
-    carries the pelvis by its own one-sided element).
+    each gated actuator j, with the pad force ``f = sensordata[pad_force_adr[j]]``:
+    ``u_j = 0`` if ``f <= 0``, else ``max(u_j, -f)``. The sensors are those of the last
+    sample (the actuatorfrc sensor read at x_(k-1), the same latency as the observer's
+    measurements); an address of -1 is an actuator not gated (F_cH: it moves the cushion,
+    which carries the pelvis by its own one-sided element). The native loop
+    (``control/native/closed_loop.c``) applies the same rule.
 
     Parameters
     ----------
     u : ndarray (3,)
         Applied force after the actuator dynamics [N] (F_cH, F_cL, F_cT).
-    pad_force : ndarray (3,)
-        Contact force of each actuator's pad [N], >= 0 (pushing).
-    gated : ndarray (3,) of bool
-        The actuators whose force goes through a push-only pad.
+    sensordata : ndarray
+        MuJoCo's sensor values; the pads' contact forces [N] are >= 0 (pushing).
+    pad_force_adr : ndarray (3,) of int
+        Sensordata address of each actuator's pad force, -1 for none
+        (:func:`ridecomfort_mj.control.plant.pad_force_sensors`).
 
     Returns
     -------
@@ -311,14 +313,15 @@ def contact_gate(u: np.ndarray, pad_force: np.ndarray, gated: np.ndarray) -> np.
     down to its own compression force; the hip is not gated:
 
     >>> import numpy as np
-    >>> gated = np.array([False, True, True])
-    >>> contact_gate(np.array([-5.0, 8.0, -12.0]), np.array([0.0, 0.0, 10.0]), gated)
+    >>> sensors = np.array([0.0, 10.0])  # lumbar pad open, thorax pad pushing 10 N
+    >>> contact_gate(np.array([-5.0, 8.0, -12.0]), sensors, np.array([-1, 0, 1]))
     array([ -5.,   0., -10.])
     """
     out = np.array(u, float)
-    for j in np.flatnonzero(gated):
-        f = float(pad_force[j])
-        out[j] = 0.0 if f <= 0.0 else max(out[j], -f)
+    for j, adr in enumerate(pad_force_adr):
+        if adr >= 0:
+            f = float(sensordata[adr])
+            out[j] = 0.0 if f <= 0.0 else max(out[j], -f)
     return out
 
 

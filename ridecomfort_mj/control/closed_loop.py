@@ -552,10 +552,9 @@ def run_closed_loop(
         z = np.zeros(M.shape[1])
         y_eq = comp.y_eq
     what = f"closed loop ({plant.name})"
-    gate_adr = gated = None
-    if plant.pad_force_adr is not None and np.any(plant.pad_force_adr >= 0):
-        gated = plant.pad_force_adr >= 0
-        gate_adr = np.where(gated, plant.pad_force_adr, 0)
+    gate = plant.pad_force_adr  # the push-only pads' force sensors (-1: not gated)
+    if gate is not None and not np.any(gate >= 0):
+        gate = None
     lib = None
     if native is not False and _native_applies(
         plant, comp, state_feedback, use_w if comp else False
@@ -605,8 +604,8 @@ def run_closed_loop(
             u = -(K @ (xt if state_feedback else xh))
             f_cmd[k] = u
             u = dyn.step(u)
-            if gate_adr is not None and gated is not None:  # pad forces at x_(k-1)
-                u = contact_gate(u, data.sensordata[gate_adr], gated)
+            if gate is not None:  # the pad forces at x_(k-1): the last step's sensors
+                u = contact_gate(u, data.sensordata, gate)
             data.ctrl[ids] = u
         plant.set_inputs(data, k)
         if comp is not None and use_w:

@@ -117,12 +117,8 @@ class SceneLoop:
         self.cost = getattr(controller, "cost", None)
         self.act = actuators
         self.ids = np.array([model.actuator(prefix + a).id for a in CONTROL_INPUTS])
-        # the push-only pads' contact gate (none without a seat: a stand-in model)
-        self.gated = self.gate_adr = None
-        if seat is not None:
-            adr = pad_force_sensors(model, seat, prefix)
-            if np.any(adr >= 0):
-                self.gated, self.gate_adr = adr >= 0, np.where(adr >= 0, adr, 0)
+        # the push-only pads' force sensors (None without a seat: a stand-in model)
+        self.pad_force_adr = None if seat is None else pad_force_sensors(model, seat, prefix)
         self.madr = np.array([model.sensor(prefix + s).adr[0] for s in MEASUREMENTS])
         self.use_w = self.comp.Gamma_w is not None
         if self.use_w:
@@ -187,8 +183,8 @@ class SceneLoop:
         u = -(self.comp.K @ self.xh)
         self.force_cmd.append(u)
         u = self.dyn.step(u)
-        if self.gated is not None:  # pad forces at x_(k-1): the sensors of the last step
-            u = contact_gate(u, data.sensordata[self.gate_adr], self.gated)
+        if self.pad_force_adr is not None:  # pad forces at x_(k-1), the last step's sensors
+            u = contact_gate(u, data.sensordata, self.pad_force_adr)
         data.ctrl[self.ids] = u
         self.u_prev = u
         self.force.append(u)
