@@ -26,8 +26,7 @@ def register(sub) -> None:
         "magnified; the car over the road) and report.md into --out.",
     )
     p.add_argument("--out", type=Path, default=Path("results/demo"), help="output directory")
-    options.add_settings(p, demo.DemoConfig, skip=("seed",))
-    options.add_seed_argument(p, help="road seed")
+    options.add_settings(p, demo.DemoConfig)
     options.add_settings(p, demo.VideoOptions)
     options.add_settings(p, options.ParameterChoice)
     _common.add_force(p)

@@ -66,7 +66,7 @@ def study_parameter_specs(args):
     return choice(args).study_specs()
 
 
-def add_executor_options(parser, *, what: str = "runs") -> None:
+def add_executor_options(parser) -> None:
     """The options of :class:`~ridecomfort_mj.studies.distributed.ExecutorOptions`."""
     from ridecomfort_mj.studies.distributed import ExecutorOptions
 
@@ -80,7 +80,7 @@ def executor_from_args(args) -> dict:
     return from_args(ExecutorOptions, args).resolve()
 
 
-def add_effort_arguments(parser, *, duration_help: str = "") -> None:
+def add_effort_arguments(parser) -> None:
     """The options of :class:`~ridecomfort_mj.studies.effort.EffortOptions`."""
     from ridecomfort_mj.studies.effort import EffortOptions
 

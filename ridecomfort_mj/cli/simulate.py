@@ -18,8 +18,7 @@ def register(subparsers) -> None:
         "tracks), optional 1-degree-style step steer. Writes summary.json, run.json + run.npz "
         "(for `ridecomfort render DIR`), signals.npz and PNG plots to --out.",
     )
-    options.add_settings(p, sim.SimulateConfig, skip=("seed",))
-    options.add_seed_argument(p)
+    options.add_settings(p, sim.SimulateConfig)
     p.add_argument("--out", required=True, metavar="DIR", help="output directory (created)")
     _common.add_force(p)
     options.add_settings(p, options.ParameterChoice)

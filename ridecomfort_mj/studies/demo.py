@@ -79,7 +79,7 @@ class DemoConfig:
     road: str = setting("A", metavar="A..H", doc="ISO 8608 class A-H")
     speed: float = setting(25.0, unit="m/s", lo=0.0, lo_open=True, doc="speed")
     duration: float = setting(10.0, unit="s", lo=0.0, lo_open=True, doc="simulated time (> 2)")
-    seed: int = setting(0, lo=0, doc="road seed")
+    seed: int = setting(0, lo=0, old="--road-seed", doc="road seed")
     seat: str = "rr"
     t_start: float = 1.0  # s: metrics and ARC skip the start transient (assumed)
     passenger: str = DEFAULT_PRESET  # passenger preset (docs/passenger.md, "Presets")

@@ -171,7 +171,7 @@ class SimulateConfig:
     )
     speed: float = setting(25.0, unit="m/s", lo=0.0, hi=SPEED_MAX, doc="initial speed")
     duration: float = setting(10.0, unit="s", lo=DURATION_MIN, doc="simulated time")
-    seed: int = setting(0, lo=0, doc="random-road seed")
+    seed: int = setting(0, lo=0, old="--road-seed", doc="random-road seed")
     steer_step_deg: float = setting(
         0.0,
         unit="deg",
